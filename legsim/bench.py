@@ -11,15 +11,19 @@ import math
 
 import mujoco
 import numpy as np
+import rerun as rr
 
 from controllers import registry
 from controllers.force import ForceConfig, ForceController
+from legsim.bench_metrics import bench_metrics
 from legsim.config import REPO_ROOT, Config
 from legsim.coupling import Coupling, bind_cylinder, element_id, load_physics
 from legsim.loads import LoadProfile
 from legsim.loop import Event, Rig, SimulationDiverged, check_finite
 from legsim.params import HduParams
 from legsim.plant import HduActuator, equilibrium_state
+from legsim.recording import PlotGroup, RecordingLayout, Series
+from legsim.scene3d import log_moving_bodies
 
 BENCH_SCENE = REPO_ROOT / "models" / "test_bench" / "scene.xml"
 
@@ -101,8 +105,8 @@ class BenchRig(Rig):
         # start at rest at the initial reference, forces balanced
         mujoco.mj_resetDataKeyframe(m, d, element_id(m, mujoco.mjtObj.mjOBJ_KEY, "home"))
         mujoco.mj_forward(m, d)
-        x_at_zero = self.coupling.piston(self.tested_cyl)[0]
-        d.qpos[0] = float(self.x_ref[0]) - x_at_zero
+        self.x_offset = self.coupling.piston(self.tested_cyl)[0]
+        d.qpos[0] = float(self.x_ref[0]) - self.x_offset
         d.ctrl[self.tested_cyl.actuator] = f0
         d.ctrl[self.load_act] = f0
         mujoco.mj_forward(m, d)
@@ -158,6 +162,10 @@ class BenchRig(Rig):
             if warn[w].number:
                 raise SimulationDiverged(t, f"MuJoCo {w.name}", float(warn[w].number))
 
+    def metrics(self, signals: dict[str, np.ndarray]) -> dict:
+        """See `legsim.bench_metrics.bench_metrics`."""
+        return bench_metrics(self.cfg, signals)
+
     def events(self, signals: dict[str, np.ndarray]) -> list[Event]:
         """Reference steps and load releases."""
         ev = []
@@ -168,3 +176,50 @@ class BenchRig(Rig):
         if cfg["load.kind"] == "ramp" and cfg["load.release_time"] >= 0:
             ev.append(Event(cfg["load.release_time"], "release", "load released to zero"))
         return ev
+
+    def recording_layout(self) -> RecordingLayout:
+        """Plots of the tested HDU and a 3D view of the bench with the load-cell force."""
+        p = self.params
+        model = self.coupling.model
+        offset = self.x_offset
+
+        def scene(rec, signals, times):
+            qpos = (signals["x_p"] - offset)[:, None]
+            log_moving_bodies(rec, model, qpos, ("frame", "tested_rod", "load_rod"), times)
+            # force on the tested rod at the load cell: pressing points to -x
+            n = qpos.shape[0]
+            vec = np.zeros((n, 3))
+            vec[:, 0] = -signals["F"] * 5e-5
+            org = np.zeros((n, 3))
+            org[:, 0] = qpos[:, 0] + 0.02
+            org[:, 2] = 0.03
+            rec.log("scene/load_cell_force", rr.Arrows3D(vectors=[[0, 0, 0]],
+                    colors=[[230, 60, 40]], radii=0.003), static=True)
+            rec.send_columns("scene/load_cell_force", indexes=[times],
+                             columns=rr.Arrows3D.columns(vectors=vec, origins=org))
+
+        blue, orange, green, red, grey = ((31, 119, 180), (255, 127, 14), (44, 160, 44),
+                                          (214, 39, 40), (127, 127, 127))
+        return RecordingLayout(
+            plots=(
+                PlotGroup("Piston position [mm]", "plots/position", (
+                    Series("x_r", "x_r reference [mm]", 1e3, grey),
+                    Series("x_D", "x_D desired [mm]", 1e3, orange),
+                    Series("x_p", "x_p piston [mm]", 1e3, blue))),
+                PlotGroup("Piston velocity [m/s]", "plots/velocity", (
+                    Series("v_p", "v_p [m/s]", 1.0, blue),)),
+                PlotGroup("Load force [N] (positive presses)", "plots/force", (
+                    Series("F_ref", "F_ref profile [N]", 1.0, grey),
+                    Series("F", "F load cell [N]", 1.0, red))),
+                PlotGroup("Tested HDU pressures [MPa]", "plots/pressure", (
+                    Series("p_1", "p_1 [MPa]", 1e-6, blue),
+                    Series("p_2", "p_2 [MPa]", 1e-6, orange),
+                    Series("p_L", "p_L = p_1 - p_2 [MPa]", 1e-6, green),
+                    Series("p_L_hat", "p_L observed [MPa]", 1e-6, red))),
+                PlotGroup("Valve [% of full scale]", "plots/valve", (
+                    Series("x_v", "spool x_v [%]", 100.0 / p.spool_max, blue),
+                    Series("u", "command U_s [%]", 100.0 / p.command_max, orange))),
+            ),
+            scene=scene,
+            scene_title="Test bench (tested HDU left, load HDU right)",
+        )

@@ -22,6 +22,7 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -108,6 +109,14 @@ class Rig(ABC):
     def events(self, signals: dict[str, np.ndarray]) -> list[Event]:
         """Events found in the recorded signals (after the run)."""
         return []
+
+    def metrics(self, signals: dict[str, np.ndarray]) -> dict[str, Any]:
+        """Scenario figures for metrics.json, from the recorded signals."""
+        return {}
+
+    @abstractmethod
+    def recording_layout(self) -> Any:
+        """The `legsim.recording.RecordingLayout` of this rig."""
 
 
 def check_finite(t: float, names: tuple[str, ...], row: tuple[float, ...]) -> None:
