@@ -302,3 +302,12 @@ def test_foot_contact_is_rubber_like(model):
 def test_model_dir():
     assert (LEG_MODEL_DIR / "hydraulic_leg.xml").is_file()
     assert scene_path().name == "scene.xml" and scene_path().parent == LEG_MODEL_DIR
+
+
+def test_kinematics_module_needs_no_mujoco():
+    import subprocess
+    import sys
+
+    code = "import sys, legsim.leg_kinematics; sys.exit('mujoco' in sys.modules)"
+    root = LEG_MODEL_DIR.parent.parent
+    assert subprocess.run([sys.executable, "-c", code], cwd=root).returncode == 0
