@@ -222,4 +222,5 @@ class BenchRig(Rig):
             ),
             scene=scene,
             scene_title="Test bench (tested HDU left, load HDU right)",
+            eye=((0.05, -0.55, 0.22), (0.0, 0.0, 0.0)),
         )

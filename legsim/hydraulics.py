@@ -85,6 +85,35 @@ def valve_flows(
     return q1, q2
 
 
+def null_leakage_flows(
+    p_1: float, p_2: float, p_s: float, p_0: float, c_n: float
+) -> tuple[float, float]:
+    """Laminar leakage across the four lands of the valve at and near null [m^3/s].
+
+    A real critical-centre valve leaks across each land (radial clearance,
+    worn edges). Each chamber is connected to supply and to return through a
+    conductance ``c_n``::
+
+        Q1_leak = c_n (p_s - p_1) - c_n (p_1 - p_0)     into chamber 1
+        Q2_leak = c_n (p_2 - p_0) - c_n (p_s - p_2)     out of chamber 2
+
+    It holds the chambers' mean pressure near ``(p_s + p_0) / 2`` with the
+    spool centred and adds the valve's pressure-flow coefficient
+    ``K_c = c_n`` per unit load pressure.
+
+    Args:
+        p_1: Chamber 1 pressure [Pa].
+        p_2: Chamber 2 pressure [Pa].
+        p_s: Supply pressure [Pa].
+        p_0: Return pressure [Pa].
+        c_n: Leakage conductance of one land [m^3/(s Pa)].
+
+    Returns:
+        ``(Q1_leak, Q2_leak)`` with the sign conventions of `valve_flows`.
+    """
+    return c_n * (p_s + p_0 - 2.0 * p_1), c_n * (2.0 * p_2 - p_s - p_0)
+
+
 def chamber_volumes(
     x: float, area: float, stroke: float, v_dead_1: float, v_dead_2: float
 ) -> tuple[float, float]:

@@ -67,9 +67,12 @@ class HduParams:
     laminar_drop: float = _p(1e6, "Pa", 1e3, 5e6, "laminar transition of the orifice law",
                              "chosen: 5 % of p_s; keeps the flow slope finite at dp = 0",
                              lo_open=True)
-    internal_leakage: float = _p(3e-13, "m^3/(s Pa)", 0.0, 1e-9,
-                                 "internal leakage coefficient C_ip",
-                                 "order of a servo valve's null leakage (feasibility study)")
+    valve_leakage: float = _p(3e-13, "m^3/(s Pa)", 0.0, 1e-9,
+                              "laminar leakage conductance of one valve land",
+                              "servo-valve null leakage, ~0.2 l/min at 21 MPa (feasibility study)")
+    internal_leakage: float = _p(1e-13, "m^3/(s Pa)", 0.0, 1e-9,
+                                 "internal (cross-piston) leakage coefficient C_ip",
+                                 "piston seal, a third of the valve's null leakage")
     external_leakage: float = _p(1e-14, "m^3/(s Pa)", 0.0, 1e-9,
                                  "external leakage coefficient C_ep", "small; seals")
     cavitation_pressure: float = _p(2e3, "Pa", 0.0, 1e5, "cavitation (vapour) pressure",
@@ -103,7 +106,8 @@ class HduParams:
         for f in dataclasses.fields(self):
             value = getattr(self, f.name)
             if not isinstance(value, int | float) or isinstance(value, bool):
-                raise ParameterError(f"hdu.{f.name} = {value!r}: must be a number [{f.metadata['unit']}]")
+                unit = f.metadata["unit"]
+                raise ParameterError(f"hdu.{f.name} = {value!r}: must be a number [{unit}]")
             if not math.isfinite(value):
                 raise ParameterError(f"hdu.{f.name} = {value}: must be finite")
             lo, hi, unit = f.metadata["min"], f.metadata["max"], f.metadata["unit"]
@@ -200,7 +204,8 @@ def parameter_table() -> str:
     rows = ["| key | meaning | default | unit | source |", "|---|---|---|---|---|"]
     for f in dataclasses.fields(HduParams):
         m = f.metadata
-        rows.append(f"| `hdu.{f.name}` | {m['doc']} | {f.default:g} | {m['unit']} | {m['source']} |")
+        rows.append(
+            f"| `hdu.{f.name}` | {m['doc']} | {f.default:g} | {m['unit']} | {m['source']} |")
     p = HduParams()
     rows += [
         "",

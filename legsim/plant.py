@@ -11,8 +11,8 @@ State, parameters and inputs are kept apart:
 Governing equations (paper sect. II.A; functions in `legsim.hydraulics`)::
 
     x_v'' = w^2 (K_axv U_s - x_v) - 2 zeta w x_v',     |x_v| <= x_v,max
-    dp1/dt = beta(p1)/V1 (Q1 - A v - C_ip p_L - C_ep p1 - Q_relief,1)
-    dp2/dt = beta(p2)/V2 (-Q2 + A v + C_ip p_L - C_ep p2 - Q_relief,2)
+    dp1/dt = beta(p1)/V1 (Q1 + Q1_leak - A v - C_ip p_L - C_ep p1 - Q_relief,1)
+    dp2/dt = beta(p2)/V2 (-Q2 - Q2_leak + A v + C_ip p_L - C_ep p2 - Q_relief,2)
     F = A (p1 - p2) - F_f(v) + F_stop(x, v)
 
 Integration: `step` advances the state over ``dt`` with classical RK4,
@@ -25,7 +25,6 @@ catches the round-off of a finite step.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 from legsim import hydraulics as hy
@@ -50,7 +49,7 @@ class PlantConstants:
 
     __slots__ = (
         "ps", "p0", "area", "stroke", "vg1", "vg2", "beta", "p_cav", "p_air", "omega",
-        "zeta", "k_axv", "k_d", "dp_lam", "c_ip", "c_ep", "p_relief", "k_relief", "xv_max",
+        "zeta", "k_axv", "k_d", "dp_lam", "c_n", "c_ip", "c_ep", "p_relief", "k_relief", "xv_max",
         "u_max", "f_c", "f_s", "v_s", "b_p", "v_smooth", "k_stop", "c_stop", "params",
     )
 
@@ -70,6 +69,7 @@ class PlantConstants:
         self.k_axv = p.valve_gain
         self.k_d = p.k_d
         self.dp_lam = p.laminar_drop
+        self.c_n = p.valve_leakage
         self.c_ip = p.internal_leakage
         self.c_ep = p.external_leakage
         self.p_relief = p.relief_pressure
@@ -103,6 +103,9 @@ def derivatives(
     x_v, v_v, p_1, p_2 = s
     a_v = hy.spool_acceleration(x_v, v_v, u, c.k_axv, c.omega, c.zeta)
     q1, q2 = hy.valve_flows(x_v, p_1, p_2, c.ps, c.p0, c.k_d, c.dp_lam)
+    l1, l2 = hy.null_leakage_flows(p_1, p_2, c.ps, c.p0, c.c_n)
+    q1 += l1
+    q2 += l2
     q1 -= hy.relief_flow(p_1, c.p_relief, c.k_relief)
     q2 += hy.relief_flow(p_2, c.p_relief, c.k_relief)
     v1, v2 = hy.chamber_volumes(x, c.area, c.stroke, c.vg1, c.vg2)

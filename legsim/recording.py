@@ -75,19 +75,27 @@ class RecordingLayout:
         scene: Draws the 3D scene under ``/scene``.
         scene_title: Title of the 3D view.
         extra_views: More views placed under the 3D view.
+        eye: Camera of the 3D view ``(position, look_target)`` [m], or None for
+            the viewer's default.
     """
 
     plots: tuple[PlotGroup, ...]
     scene: SceneWriter
     scene_title: str = "3D"
     extra_views: tuple[rrb.View, ...] = field(default_factory=tuple)
+    eye: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
 
 
 def blueprint(layout: RecordingLayout) -> rrb.Blueprint:
     """The default blueprint: 3D view and event log left, plots right."""
     plots = [rrb.TimeSeriesView(origin=g.entity, name=g.title) for g in layout.plots]
     left = rrb.Vertical(
-        rrb.Spatial3DView(origin="/scene", name=layout.scene_title),
+        rrb.Spatial3DView(
+            origin="/scene", name=layout.scene_title,
+            eye_controls=None if layout.eye is None else rrb.EyeControls3D(
+                kind=rrb.Eye3DKind.Orbital, position=layout.eye[0], look_target=layout.eye[1],
+                eye_up=(0.0, 0.0, 1.0)),
+        ),
         *layout.extra_views,
         rrb.TextLogView(origin="/events", name="Events"),
         row_shares=[3, *([2] * len(layout.extra_views)), 1],
@@ -147,8 +155,9 @@ def write_recording(
                     entity = f"{g.entity}/{s.signal.replace('.', '_')}"
                     rec.log(entity, rr.SeriesLines(names=s.label, colors=[s.color]),
                             static=True)
+                    values = signals[s.signal] * s.scale
                     rec.send_columns(entity, indexes=[times],
-                                     columns=rr.Scalars.columns(scalars=signals[s.signal] * s.scale))
+                                     columns=rr.Scalars.columns(scalars=values))
             layout.scene(rec, signals, times)
         _log_events(rec, events, layout, signals)
         rec.flush()

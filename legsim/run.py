@@ -50,8 +50,10 @@ def run(
     rrd: bool = True,
     progress: Callable[[float], None] | None = None,
 ) -> Outcome:
-    """Simulate ``cfg`` and write ``scenario.toml``, ``signals.npz``, ``metrics.json``
-    and (unless ``rrd`` is False) ``recording.rrd`` into ``out_dir``.
+    """Simulate ``cfg`` and write its outputs into ``out_dir``.
+
+    The files are ``scenario.toml``, ``signals.npz``, ``metrics.json`` and
+    (unless ``rrd`` is False) ``recording.rrd``.
 
     A diverged or interrupted run still writes everything it has, marked in
     ``metrics.json`` by ``status`` and ``message``.

@@ -20,6 +20,20 @@ import rerun as rr
 from legsim.coupling import element_id
 
 
+class _GEOM:
+    """Geom type codes as plain ints.
+
+    Numpy ints and MuJoCo's enums do not compare symmetrically, so
+    ``np.int32(5) in (mjGEOM_CYLINDER,)`` is False.
+    """
+
+    mjGEOM_PLANE = int(mujoco.mjtGeom.mjGEOM_PLANE)
+    mjGEOM_SPHERE = int(mujoco.mjtGeom.mjGEOM_SPHERE)
+    mjGEOM_CAPSULE = int(mujoco.mjtGeom.mjGEOM_CAPSULE)
+    mjGEOM_CYLINDER = int(mujoco.mjtGeom.mjGEOM_CYLINDER)
+    mjGEOM_BOX = int(mujoco.mjtGeom.mjGEOM_BOX)
+
+
 def _xyzw(q_wxyz: np.ndarray) -> np.ndarray:
     return np.concatenate([q_wxyz[..., 1:], q_wxyz[..., :1]], axis=-1)
 
@@ -38,9 +52,9 @@ def log_geoms(rec: rr.RecordingStream, model: mujoco.MjModel, body: str, root: s
             continue
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or f"geom{g}"
         pos, quat = model.geom_pos[g], _xyzw(model.geom_quat[g])
-        size, kind, color = model.geom_size[g], model.geom_type[g], _rgb(model, g)
+        size, kind, color = model.geom_size[g], int(model.geom_type[g]), _rgb(model, g)
         path = f"{root}/{body}/{name}"
-        t = mujoco.mjtGeom
+        t = _GEOM
         if kind == t.mjGEOM_BOX:
             rec.log(path, rr.Boxes3D(half_sizes=[size], centers=[pos], quaternions=[quat],
                                      colors=[color], fill_mode="solid"), static=True)

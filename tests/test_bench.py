@@ -49,7 +49,7 @@ def test_static_load_compresses_the_oil_column_by_F_over_k_h(run_flat):
 
     The piston settles F / k_h back, k_h = beta A^2 (1/V1 + 1/V2), and no more.
     """
-    hdu = dict(internal_leakage=0.0, external_leakage=0.0, coulomb_friction=0.0,
+    hdu = dict(valve_leakage=0.0, internal_leakage=0.0, external_leakage=0.0, coulomb_friction=0.0,
                static_friction=0.0, viscous_friction=3000.0)
     flat = {"sim.duration": 0.3, "controller.kp": 0.0, "load.kind": "step",
             "load.amplitude": 1000.0, "load.time": 0.01, "load.source": "ideal",
@@ -83,9 +83,9 @@ def test_position_hold_reports_loop_stiffness(run_scenario):
     m = rig.metrics(r.signals)
     print(m["stiffness_static_N_per_m"], m["stiffness_dynamic_N_per_m"])
     # static stiffness of a P position loop limited by leakage:
-    # K_s ~ A^2 K_v / C_total, K_v = K_p K_x K_axv K_q / A (order of magnitude check)
+    # K_s ~ A^2 K_v / (c_n + C_ip + C_ep/2), K_v = K_p K_x K_axv K_q / A (linearised)
     p = rig.params
     k_v = 1.95 * 200 * p.valve_gain * p.flow_gain / p.piston_area
-    k_s = p.piston_area**2 * k_v / (p.internal_leakage + p.external_leakage / 2)
+    k_s = p.piston_area**2 * k_v / (p.valve_leakage + p.internal_leakage + p.external_leakage / 2)
     assert 0.5 * k_s < m["stiffness_static_N_per_m"] < 1.5 * k_s
     assert m["stiffness_dynamic_N_per_m"] > 1e6

@@ -83,7 +83,8 @@ def test_bulk_modulus_falls_to_zero_at_cavitation():
     assert hy.effective_bulk_modulus(2e3, 8e8, 2e3, 1e5) == 0.0
     assert hy.effective_bulk_modulus(1e3, 8e8, 2e3, 1e5) == 0.0
     # one p_air above p_cav: 1 - e^-1
-    assert hy.effective_bulk_modulus(102e3, 8e8, 2e3, 1e5) == pytest.approx(8e8 * (1 - math.exp(-1)))
+    want = 8e8 * (1 - math.exp(-1))
+    assert hy.effective_bulk_modulus(102e3, 8e8, 2e3, 1e5) == pytest.approx(want)
     assert hy.effective_bulk_modulus(10e6, 8e8, 2e3, 1e5) == pytest.approx(8e8)
 
 

@@ -7,7 +7,7 @@ import pytest
 from legsim.params import HduParams, ParameterError
 from legsim.plant import HduState, PlantConstants, equilibrium_state, piston_force, step
 
-LEAKLESS = dict(internal_leakage=0.0, external_leakage=0.0)
+LEAKLESS = dict(valve_leakage=0.0, internal_leakage=0.0, external_leakage=0.0)
 
 
 def test_closed_valve_piston_compresses_oil_as_beta_predicts():
