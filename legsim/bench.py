@@ -150,6 +150,14 @@ class BenchRig(Rig):
             p = row[i]
             if not self.p_lo <= p <= self.p_hi:
                 raise SimulationDiverged(t, name, p)
+        for hdu in (self.tested, self.load):
+            if hdu.undershoots:
+                s = hdu.state
+                p, name = (s.p_1, "p_1") if s.p_1 <= s.p_2 else (s.p_2, "p_2")
+                prefix = "" if hdu is self.tested else "load."
+                raise SimulationDiverged(
+                    t, f"{prefix}{name}", p,
+                    "the hydraulic step undershot the cavitation limit; reduce sim.timestep")
         x = row[2]
         if not self.x_lo <= x <= self.x_hi:
             raise SimulationDiverged(t, "x_p", x)

@@ -16,8 +16,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from legsim.config import ConfigError, list_scenarios, load_scenario, parse_assignment
-from legsim.coupling import ModelError
-from legsim.loads import LoadFileError
 from legsim.params import ParameterError
 
 EXIT_USAGE = 2
@@ -46,6 +44,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="output directory (default runs/<scenario>-<time>)")
     r.add_argument("--no-rrd", action="store_true", help="do not write recording.rrd")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    for sp in (r,):
+        sp.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="show tracebacks")
     k = sub.add_parser("keys", help="list every configuration key with unit and range")
     k.add_argument("prefix", nargs="?", default="", help="only keys starting with this")
     return p
@@ -87,6 +88,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out}: exists and is not a directory")
     bar = None if args.quiet else ProgressBar(cfg.name)
+    if not args.quiet:
+        print(f"{cfg.name}: simulating {cfg['sim.duration']:g} s into {out}/", flush=True)
     outcome = run(cfg, out, rrd=not args.no_rrd, progress=bar)
     m = outcome.metrics
     if outcome.result.status != "completed":
@@ -109,9 +112,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
+    signal.signal(signal.SIGTERM, _sigterm)
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
-    signal.signal(signal.SIGTERM, _sigterm)
+    from legsim.coupling import ModelError
+    from legsim.loads import LoadFileError
+
     try:
         args = _parser().parse_args(argv)
         if args.command == "list":

@@ -348,16 +348,24 @@ def load_scenario(name_or_path: str, overrides: Mapping[str, Any] | None = None)
     """Resolve a scenario and its ``--set`` overrides into a validated `Config`."""
     path = scenario_path(name_or_path)
     flat = flatten(read_toml(path))
+    overrides = dict(overrides or {})
+    # a load table named in a scenario file is relative to that file; on the
+    # command line, relative to the working directory
+    if isinstance(flat.get("load.file"), str) and flat["load.file"]:
+        flat["load.file"] = str((path.parent / flat["load.file"]).resolve())
+    if isinstance(overrides.get("load.file"), str) and overrides["load.file"]:
+        overrides["load.file"] = str(Path(overrides["load.file"]).resolve())
     try:
-        resolved = resolve({**flat, **(overrides or {})}, source=str(path), name=path.stem)
+        resolved = resolve({**flat, **overrides}, source=str(path), name=path.stem)
     except ConfigError as e:
         raise ConfigError(f"{path.name}: {e}") from None
-    if resolved["load.file"]:
-        f = Path(resolved["load.file"])
-        if not f.is_absolute():
-            f = (path.parent / f) if (path.parent / f).exists() else f.resolve()
-        resolved = Config({**resolved.values, "load.file": str(f)}, resolved.source,
-                          resolved.name)
+    if resolved["load.kind"] == "table":
+        from legsim.loads import LoadFileError, read_table
+
+        try:
+            read_table(Path(resolved["load.file"]))
+        except LoadFileError as e:
+            raise ConfigError(f"load.file: {e}") from None
     return resolved
 
 

@@ -38,9 +38,10 @@ class SimulationDiverged(RuntimeError):
         value: Its value.
     """
 
-    def __init__(self, t: float, signal: str, value: float):
+    def __init__(self, t: float, signal: str, value: float, hint: str = ""):
         self.t, self.signal, self.value = t, signal, value
-        super().__init__(f"simulation diverged at t = {t:.6g} s: {signal} = {value:.6g}")
+        tail = f" ({hint})" if hint else ""
+        super().__init__(f"simulation diverged at t = {t:.6g} s: {signal} = {value:.6g}{tail}")
 
 
 @dataclass(frozen=True)

@@ -199,6 +199,11 @@ class HduActuator:
         params: Physical parameters.
         state: Current hydraulic state.
         u: Command voltage held by the controller [V].
+        undershoots: Steps whose RK4 result fell below the cavitation pressure
+            and was projected back. The bulk modulus vanishes at ``p_cav``, so
+            an accurate step never gets there: a count above zero means the
+            step is too large for the hydraulics (the run loop reports it as a
+            divergence).
     """
 
     def __init__(self, name: str, params: HduParams, state: HduState | None = None):
@@ -207,6 +212,7 @@ class HduActuator:
         self.constants = PlantConstants(params)
         self.state = state if state is not None else equilibrium_state(params)
         self.u = 0.0
+        self.undershoots = 0
 
     def advance(self, x: float, v: float, dt: float) -> float:
         """Integrate over ``dt`` [s] at piston position ``x`` [m], velocity ``v`` [m/s].
@@ -216,4 +222,6 @@ class HduActuator:
         """
         c = self.constants
         self.state = s = step(self.state, self.u, x, v, dt, c)
+        if s.p_1 == c.p_cav or s.p_2 == c.p_cav:
+            self.undershoots += 1
         return piston_force(s, x + v * dt, v, c)
