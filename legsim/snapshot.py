@@ -31,6 +31,7 @@ import signal
 import socket
 import subprocess
 import tempfile
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -71,14 +72,20 @@ ICD_DIRS: tuple[Path, ...] = (
 )
 """Where the Vulkan loader looks for driver manifests (ICD ``*.json`` files) on Linux."""
 
-VIEWER_RUST_LOG = "error"
+VIEWER_RUST_LOG = "error,re_grpc_server=info,rerun::commands::entrypoint=info"
 """``RUST_LOG`` given to the viewer.
 
 Every viewer log message at or above the filter level also pops up as a notification ("toast")
 in the top-right corner of the viewer, over the views. At the default level the start-up
 messages (software rasterizer, wgpu adapter, "Headless viewer running") cover part of the first
-view for 1-5 s of painting, and how long varies from run to run; with ``error`` none appear.
+view for 1-5 s of painting, and how long varies from run to run; at ``error`` none appear. The
+two ``info`` targets show no toast; they tell which port the viewer listens on, or that it found
+the port taken (:data:`_QUIET_TARGETS`).
 """
+
+_QUIET_TARGETS = ("re_grpc_server", "rerun::commands::entrypoint")
+_LISTENING = "Listening for gRPC connections on 127.0.0.1:{port}"
+_PORT_TAKEN = ("A process is already listening", "Another viewer is already running")
 
 TOAST_FADE_S = 4.0
 """Painting time [s] after which a viewer notification has surely faded.
@@ -89,6 +96,7 @@ painted. Only used when the viewer logged something despite :data:`VIEWER_RUST_L
 
 _POLL_S = 0.05
 _KILL_GRACE_S = 3.0
+_WATCHDOG_GRACE_S = 20.0  # a client call may block 15 s; past timeout_s + this, kill the viewer
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
@@ -362,16 +370,22 @@ def _stop(proc: subprocess.Popen[bytes]) -> None:
 @contextlib.contextmanager
 def _viewer(
     rrd_path: Path, window_size: tuple[int, int], log_path: Path, timeout_s: float
-) -> Iterator[tuple[subprocess.Popen[bytes], int]]:
+) -> Iterator[tuple[subprocess.Popen[bytes], int, threading.Event]]:
     """Start the headless viewer on a free loopback port; always stop it on exit.
 
+    A watchdog kills the viewer ``timeout_s`` + 20 s after start, so that a client call blocked
+    on a wedged viewer returns (with an error) instead of hanging.
+
     Yields:
-        The viewer process (leader of its own process group) and its port.
+        The viewer process (leader of its own process group), its port, and an event set if
+        the watchdog had to kill it.
     """
     binary = viewer_binary()
     home = Path(tempfile.mkdtemp(prefix="legsim-rerun-home-"))
     proc: subprocess.Popen[bytes] | None = None
     log_file: IO[bytes] | None = None
+    watchdog: threading.Timer | None = None
+    fired = threading.Event()
     try:
         env = _viewer_env(home)
         _disable_analytics(binary, env, timeout_s)
@@ -398,8 +412,19 @@ def _viewer(
             stderr=subprocess.STDOUT,
             start_new_session=True,  # own process group, killed whole in _stop
         )
-        yield proc, port
+
+        def _bark(victim: subprocess.Popen[bytes] = proc) -> None:
+            fired.set()
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(victim.pid, signal.SIGKILL)
+
+        watchdog = threading.Timer(timeout_s + _WATCHDOG_GRACE_S, _bark)
+        watchdog.daemon = True
+        watchdog.start()
+        yield proc, port, fired
     finally:
+        if watchdog is not None:
+            watchdog.cancel()
         if proc is not None:
             _stop(proc)
         if log_file is not None:
@@ -410,7 +435,7 @@ def _viewer(
 def _start_failure(proc: subprocess.Popen[bytes], log_path: Path) -> SnapshotError:
     """Explain why the viewer exited before it served its API."""
     reason = _log_reason(log_path)
-    if "in use" in reason.lower():
+    if "in use" in reason.lower() or any(m in reason for m in _PORT_TAKEN):
         return _PortTakenError(f"viewer port was taken before the viewer bound it: {reason}")
     if "No graphics adapter" in reason or "Failed to create render state" in reason:
         return SnapshotError(
@@ -433,6 +458,36 @@ def _recording(state: ViewerState) -> Recording | None:
         if rec.store_id == state.active_recording:
             return rec
     return recordings[0] if recordings else None
+
+
+def _wait_listening(
+    proc: subprocess.Popen[bytes], port: int, log_path: Path, deadline: float, timeout_s: float
+) -> None:
+    """Wait until the viewer's log says that it, and not some other process, has the port.
+
+    Given a port that is already taken, the viewer does not fail: it assumes a viewer is there,
+    streams the recording to it, and waits. Connecting only after this viewer's own "Listening"
+    line makes sure the client talks to the viewer started here.
+
+    Raises:
+        _PortTakenError: If the port was taken by the time the viewer tried it.
+        SnapshotError: If the viewer exits or does not listen before the deadline.
+    """
+    listening = _LISTENING.format(port=port)
+    while True:
+        text = log_path.read_text(errors="replace") if log_path.exists() else ""
+        if listening in text:
+            return
+        if any(m in text for m in _PORT_TAKEN):
+            raise _PortTakenError(f"port {port} was taken before the viewer bound it")
+        if proc.poll() is not None:
+            raise _start_failure(proc, log_path)
+        if time.monotonic() > deadline:
+            raise SnapshotError(
+                f"Rerun viewer did not listen on 127.0.0.1:{port} within {timeout_s:g} s; "
+                f"see {log_path}"
+            )
+        time.sleep(_POLL_S)
 
 
 def _wait_loaded(
@@ -464,7 +519,7 @@ def _wait_loaded(
             if client is None:  # raises ConnectionError until the viewer listens
                 client = ViewerClient.connect(f"rerun+http://127.0.0.1:{port}/proxy")
             state = client.get_state()
-        except Exception as err:  # noqa: BLE001 - not up yet; the API raises RuntimeError & co.
+        except Exception as err:  # not up yet; the API raises RuntimeError & co.
             what = f"viewer did not answer ({_one_line(str(err), 120)})"
         else:
             rec = _recording(state)
@@ -559,6 +614,8 @@ def _settled_frame(client: ViewerClient, deadline: float, timeout_s: float) -> b
         logs = client.get_logs(after_sequence=last_seq if last_seq >= 0 else None)
         if logs:
             last_seq = max(e.sequence for e in logs)
+        logs = [e for e in logs if not e.target.startswith(_QUIET_TARGETS)]
+        if logs:
             toast_clear_at = now + TOAST_FADE_S
             _log.debug("viewer logged: %s", "; ".join(e.message for e in logs[-3:]))
         frame = _decode_png(png)
@@ -598,51 +655,67 @@ def _snapshot_once(
 ) -> tuple[Path, dict[str, Path], dict[str, list[str]], float | None, list[tuple[str, ViewReport]]]:
     """One viewer start-to-stop of :func:`snapshot`; returns what it saved and the error reports."""
     deadline = started + timeout_s
-    with _viewer(rrd, window_size, log_path, timeout_s) as (proc, port):
-        client, state = _wait_loaded(port, proc, rrd, log_path, deadline, timeout_s)
-        _log.info("%s loaded in %.2f s", rrd.name, time.monotonic() - started)
-        if time_s is not None:
-            _set_cursor(client, state, rrd, timeline, time_s, deadline, timeout_s)
-        t_settle = time.monotonic()
-        viewer_png = out / "viewer.png"
-        viewer_png.write_bytes(_settled_frame(client, deadline, timeout_s))
-        _log.info("viewer picture steady after %.2f s", time.monotonic() - t_settle)
+    with _viewer(rrd, window_size, log_path, timeout_s) as (proc, port, killed):
+        try:
+            _wait_listening(proc, port, log_path, deadline, timeout_s)
+            client, state = _wait_loaded(port, proc, rrd, log_path, deadline, timeout_s)
+            _log.info("%s loaded in %.2f s", rrd.name, time.monotonic() - started)
+            if time_s is not None:
+                _set_cursor(client, state, rrd, timeline, time_s, deadline, timeout_s)
+            else:  # a file opens playing: stop the cursor where it is, or the picture never settles
+                client.set_time(play_state="paused")
+            t_settle = time.monotonic()
+            viewer_png = out / "viewer.png"
+            viewer_png.write_bytes(_settled_frame(client, deadline, timeout_s))
+            _log.info("viewer picture steady after %.2f s", time.monotonic() - t_settle)
 
-        view_pngs: dict[str, Path] = {}
-        keys: dict[str, str] = {}  # view_id -> unique name
-        slugs: set[str] = set()
-        for view in state.views:
-            key = view.name or "view"
-            n = 2
-            while key in keys.values():
-                key = f"{view.name or 'view'} #{n}"
-                n += 1
-            keys[view.view_id] = key
-            if not view.visible:
-                continue
-            slug = base = slugify(key)
-            n = 2
-            while slug in slugs:
-                slug = f"{base}_{n}"
-                n += 1
-            slugs.add(slug)
-            t_shot = time.monotonic()
-            path = out / f"view_{slug}.png"
-            path.write_bytes(client.take_screenshot(view.view_id))
-            view_pngs[key] = path
-            _log.info("view %r: %.2f s", key, time.monotonic() - t_shot)
+            view_pngs: dict[str, Path] = {}
+            keys: dict[str, str] = {}  # view_id -> unique name
+            slugs: set[str] = set()
+            for view in state.views:
+                key = view.name or "view"
+                n = 2
+                while key in keys.values():
+                    key = f"{view.name or 'view'} #{n}"
+                    n += 1
+                keys[view.view_id] = key
+                if not view.visible:
+                    continue
+                slug = base = slugify(key)
+                n = 2
+                while slug in slugs:
+                    slug = f"{base}_{n}"
+                    n += 1
+                slugs.add(slug)
+                t_shot = time.monotonic()
+                path = out / f"view_{slug}.png"
+                path.write_bytes(client.take_screenshot(view.view_id))
+                view_pngs[key] = path
+                _log.info("view %r: %.2f s", key, time.monotonic() - t_shot)
 
-        final = client.get_state()
-        reports = {
-            keys.get(v.view_id, v.name): [_report_text(r) for r in v.reports] for v in final.views
-        }
-        cursor = _cursor_seconds(final)
-        errors = [
-            (keys.get(v.view_id, v.name), r)
-            for v in final.views
-            for r in v.reports
-            if r.severity == "error"
-        ]
+            final = client.get_state()
+            reports = {
+                keys.get(v.view_id, v.name): [_report_text(r) for r in v.reports]
+                for v in final.views
+            }
+            cursor = _cursor_seconds(final)
+            errors = [
+                (keys.get(v.view_id, v.name), r)
+                for v in final.views
+                for r in v.reports
+                if r.severity == "error"
+            ]
+        except SnapshotError:
+            raise
+        except Exception as err:  # any failure of the viewer API becomes one line
+            if killed.is_set():
+                raise SnapshotError(
+                    f"Rerun viewer stopped answering and was killed after "
+                    f"{timeout_s + _WATCHDOG_GRACE_S:g} s; see {log_path}"
+                ) from err
+            raise SnapshotError(
+                f"Rerun viewer call failed: {_one_line(str(err), 200)}; see {log_path}"
+            ) from err
     return viewer_png, view_pngs, reports, cursor, errors
 
 
@@ -669,7 +742,8 @@ def snapshot(
         out_dir: Folder for the pictures; created if missing. Files of the same names are
             overwritten.
         time_s: Where to put the time cursor on ``timeline`` [s] (the sequence number on a
-            sequence timeline); None leaves it where the viewer puts it.
+            sequence timeline); None pauses it wherever the viewer's playback has got to
+            (the viewer opens a file playing from the start).
         timeline: Timeline to move the cursor on.
         window_size: Viewer size (width, height) [logical points = pixels here].
         timeout_s: Bound on the whole snapshot, start-up to last picture [s].

@@ -142,6 +142,31 @@ def test_viewer_binary_is_the_native_one():
     assert binary.read_bytes()[:4] == b"\x7fELF"
 
 
+class _Running:
+    returncode = None
+
+    def poll(self):
+        return None
+
+
+def test_wait_listening_accepts_only_this_viewers_port(tmp_path):
+    log = tmp_path / "viewer.log"
+    log.write_text("INFO re_grpc_server: Listening for gRPC connections on 127.0.0.1:4321. ...\n")
+    snap._wait_listening(_Running(), 4321, log, deadline=1e12, timeout_s=1)
+    with pytest.raises(SnapshotError, match="did not listen on 127.0.0.1:4322"):
+        snap._wait_listening(_Running(), 4322, log, deadline=0, timeout_s=0.5)
+
+
+def test_wait_listening_detects_a_taken_port(tmp_path):
+    log = tmp_path / "viewer.log"
+    log.write_text(
+        "INFO rerun::commands::entrypoint: A process is already listening at this address. "
+        "Assuming it's a Rerun Viewer.\n"
+    )
+    with pytest.raises(snap._PortTakenError):
+        snap._wait_listening(_Running(), 4321, log, deadline=1e12, timeout_s=1)
+
+
 def test_error_messages_are_one_line():
     assert snap._one_line("a\n  b\x1b[31m c\n") == "a b c"
 
@@ -246,6 +271,22 @@ def test_view_error_is_raised_with_the_view_name(tmp_path):
     with pytest.raises(SnapshotError, match="view 'Camera' reports an error: Invalid data length"):
         snapshot(rrd, tmp_path / "out", time_s=0.0, window_size=(640, 480))
     assert (tmp_path / "out" / "view_camera.png").is_file()  # saved before raising
+    _no_viewer_left()
+
+
+@pytest.mark.viewer
+@viewer
+def test_taken_port_is_retried(tmp_path, monkeypatch):
+    rrd = _write_recording(tmp_path / "recording.rrd")
+    with socket.socket() as squatter:
+        squatter.bind(("127.0.0.1", 0))
+        squatter.listen()
+        ports = [squatter.getsockname()[1]]
+        real = snap.find_free_port
+        monkeypatch.setattr(snap, "find_free_port", lambda: ports.pop() if ports else real())
+        shot = snapshot(rrd, tmp_path / "out", time_s=1.0, window_size=(640, 480))
+    assert not ports
+    assert set(shot.view_pngs) == {"Leg 3D", "Pressures", "Events"}
     _no_viewer_left()
 
 
