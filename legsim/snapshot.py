@@ -76,9 +76,9 @@ VIEWER_RUST_LOG = "error,re_grpc_server=info,rerun::commands::entrypoint=info"
 """``RUST_LOG`` given to the viewer.
 
 Every viewer log message at or above the filter level also pops up as a notification ("toast")
-in the top-right corner of the viewer, over the views. At the default level the start-up
-messages (software rasterizer, wgpu adapter, "Headless viewer running") cover part of the first
-view for 1-5 s of painting, and how long varies from run to run; at ``error`` none appear. The
+in the top-right corner of the viewer, over whatever view is there. At the default level the
+start-up messages (software rasterizer, wgpu adapter, "Headless viewer running") stay for
+0.6-2.9 s of painting after the first frame, varying from run to run; at ``error`` none appear. The
 two ``info`` targets show no toast; they tell which port the viewer listens on, or that it found
 the port taken (:data:`_QUIET_TARGETS`).
 """
@@ -124,7 +124,7 @@ class SnapshotResult:
         time_s: Where the time cursor stood when the pictures were taken [s] (for a sequence
             timeline: the sequence number), read back from the viewer; None if the viewer
             reported no cursor.
-        wall_time_s: Wall time the whole snapshot took, viewer start to stop [s].
+        wall_time_s: Wall time of the whole call, viewer start-up and stop included [s].
     """
 
     viewer_png: Path
