@@ -371,3 +371,8 @@ def list_scenarios() -> list[tuple[str, str]]:
             desc = f"(unreadable: {e})"
         out.append((p.stem, desc))
     return out
+
+
+# The leg's keys (hip.*, knee.*, leg.*) live with the leg; registering them here,
+# after the schema is complete, makes every entry point see them.
+from legsim import leg_config as _leg_config  # noqa: E402,F401

@@ -119,6 +119,14 @@
              biastype="none" ctrllimited="false"/>
   </actuator>
 
+  <equality>
+    <!-- Test-rig clamp of the carriage: rail - ref = polycoef[0] (MuJoCo measures joint
+         equalities from qpos0). Off by default; the leg rig sets polycoef[0] to the
+         current height and switches it on when the trapdoor opens. -->
+    <joint name="carriage_hold" joint1="rail" polycoef="0 0 0 0 0" active="false"
+           solref="0.002 1"/>
+  </equality>
+
   <sensor>
     <touch name="foot_touch" site="foot"/>
     <framepos name="foot_pos" objtype="site" objname="foot"/>

@@ -1,0 +1,79 @@
+"""Configuration keys of the hydraulic leg: its two HDUs, its impedance and its scenarios.
+
+Registered into `legsim.config.SCHEMA` when `legsim.config` is imported (it
+imports this module last), so ``legsim keys leg.`` lists them and scenario
+files are checked against them like every other key.
+
+* ``hip.*`` and ``knee.*``: one `HduParams` set per cylinder, the same keys as
+  ``hdu.*``; the defaults are the bench HDU's with the leg's 0.08 m stroke
+  (HyQ's, and the stroke the leg's pins were sized for).
+* ``leg.*``: the foot-space impedance that is mapped to the cylinders, the
+  foot reference, and the scenario events (drop height, force pulses on the
+  carriage, trapdoor).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from legsim.config import Key, _hdu_keys, register
+
+LEG_HDU_DEFAULTS = {"stroke": 0.08}
+"""Fields of the leg HDUs that differ from the bench HDU's defaults [SI]."""
+
+FOOT_STIFFNESS_NOTE = """Default foot impedance. Legged robots and running animals of this
+mass have a vertical leg stiffness of the order of 1e4 N/m (the issue's figure for a 25 kg
+body; a relative stiffness k L / (m g) of 10 to 30 with L = 0.46 m and m g = 311 N gives
+7e3 to 2e4 N/m). We take 2e4 N/m, the softest value at which position-based stiffness
+control (x_D = x_r - F / K_D on a proportional position loop, 100 Hz valve) stands still
+on the 2.1e5 N/m rubber foot: at 1e4 N/m the loop gain k_foot / K_z of about 20 makes the
+foot chatter on the rubber at about 100 Hz (measured with a test law, 2026-12-14).
+Horizontal 2e4 N/m. Damping 800 / 1000 N s/m: a damping ratio of about 0.5 for the
+31.7 kg supported mass on 2e4 N/m (2 zeta sqrt(k m) = 796 N s/m)."""
+
+
+def _leg_hdu_keys(prefix: str) -> list[Key]:
+    keys = []
+    for k in _hdu_keys(prefix):
+        leaf = k.name.split(".", 1)[1]
+        if leaf in LEG_HDU_DEFAULTS:
+            k = dataclasses.replace(k, default=float(LEG_HDU_DEFAULTS[leaf]),
+                                    doc=k.doc + " (leg: HyQ's 0.08 m)")
+        keys.append(k)
+    return keys
+
+
+LEG_KEYS: list[Key] = [
+    *_leg_hdu_keys("hip"),
+    *_leg_hdu_keys("knee"),
+    Key("leg.impedance_space", "foot", "", "how the foot impedance reaches the cylinders: "
+        "'foot' = full foot-space stiffness (cross-coupling through the references), "
+        "'cylinder' = the diagonal of J_c^T K J_c per HDU, no coupling",
+        choices=("foot", "cylinder")),
+    Key("leg.foot_stiffness_z", 2e4, "N/m", "desired vertical foot stiffness (see "
+        "FOOT_STIFFNESS_NOTE)", 0.0, 1e8, lo_open=True),
+    Key("leg.foot_stiffness_x", 2e4, "N/m", "desired horizontal foot stiffness", 0.0, 1e8,
+        lo_open=True),
+    Key("leg.foot_damping_z", 800.0, "N s/m", "desired vertical foot damping", 0.0, 1e7),
+    Key("leg.foot_damping_x", 1000.0, "N s/m", "desired horizontal foot damping", 0.0, 1e7),
+    Key("leg.foot_offset_x", 0.0, "m", "foot reference minus the home foot position, x",
+        -0.3, 0.3),
+    Key("leg.foot_offset_z", 0.0, "m", "foot reference minus the home foot position, z "
+        "(positive shortens the leg)", -0.3, 0.3),
+    Key("leg.preload", True, "", "compliant modes: lengthen the reference by the deflection "
+        "the supported weight causes, so the loaded leg stands at the reference posture"),
+    Key("leg.drop_height", 0.0, "m", "foot clearance above the ground at t = 0 (0: standing "
+        "on it); the carriage is released from there", 0.0, 1.0),
+    Key("leg.pulse_force", 0.0, "N", "vertical force pulses on the carriage (positive "
+        "pushes down)", -1e4, 1e4),
+    Key("leg.pulse_time", 0.5, "s", "start of the first pulse", 0.0, 3600.0),
+    Key("leg.pulse_duration", 0.1, "s", "length of each pulse", 0.0, 3600.0, lo_open=True),
+    Key("leg.pulse_period", 0.5, "s", "time between pulse starts", 0.0, 3600.0, lo_open=True),
+    Key("leg.pulse_count", 1, "-", "number of pulses", 0, 10000),
+    Key("leg.trapdoor_time", -1.0, "s", "time the ground under the foot vanishes (< 0: "
+        "never)", -1.0, 3600.0),
+    Key("leg.hold_carriage", True, "", "when the trapdoor opens, clamp the carriage at its "
+        "height (a test rig's clamp), so that only the leg is unloaded"),
+]
+
+register(LEG_KEYS)
