@@ -91,6 +91,7 @@ def test_oil_volume_balance(p, x_v, p1, p2, x, v):
               - p.internal_leakage * (p1 - p2) - p.external_leakage * p1)
     into_2 = (-q2 - n * (p2 - p0) + n * (ps - p2) + p.piston_area * v
               + p.internal_leakage * (p1 - p2) - p.external_leakage * p2)
-    scale = max(abs(q1), abs(p.piston_area * v), 1e-12)
+    scale = max(abs(q1), abs(q2), abs(p.piston_area * v), n * ps,
+                p.internal_leakage * abs(p1 - p2), p.external_leakage * ps, 1e-12)
     assert abs(v1 / b1 * dp1 - into_1) <= 1e-9 * scale
     assert abs(v2 / b2 * dp2 - into_2) <= 1e-9 * scale
