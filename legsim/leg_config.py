@@ -18,8 +18,16 @@ import dataclasses
 
 from legsim.config import Key, _hdu_keys, register
 
-LEG_HDU_DEFAULTS = {"stroke": 0.08}
-"""Fields of the leg HDUs that differ from the bench HDU's defaults [SI]."""
+LEG_HDU_DEFAULTS = {"stroke": 0.08, "piston_area": 3.78e-4, "valve_rated_flow": 20.0 / 60e3}
+"""Fields of the leg HDUs that differ from the bench HDU's defaults [SI].
+
+Stroke 0.08 m (HyQ's). Piston area 3.78e-4 m^2: a 25 mm bore with a 12 mm
+rod, 7.7 kN at 20.5 MPa, which on the leg's 51-55 mm moment arms gives
+about 400 N m at the knee and hip, the class of HyQReal2's 150-350 N m joint
+torque limits (PAPER.md); the bench's 20 mm HDU gives only 250 N m, which
+cannot stop the 31.7 kg of a 0.2 m drop without the relief valves opening.
+A 20 l/min valve keeps the no-load speed near the bench HDU's (1.5 m/s).
+"""
 
 FOOT_STIFFNESS_NOTE = """Default foot impedance. Legged robots and running animals of this
 mass have a vertical leg stiffness of the order of 1e4 N/m (the issue's figure for a 25 kg
@@ -38,7 +46,7 @@ def _leg_hdu_keys(prefix: str) -> list[Key]:
         leaf = k.name.split(".", 1)[1]
         if leaf in LEG_HDU_DEFAULTS:
             k = dataclasses.replace(k, default=float(LEG_HDU_DEFAULTS[leaf]),
-                                    doc=k.doc + " (leg: HyQ's 0.08 m)")
+                                    doc=k.doc + " (leg default, see LEG_HDU_DEFAULTS)")
         keys.append(k)
     return keys
 

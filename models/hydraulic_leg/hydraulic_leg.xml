@@ -24,7 +24,7 @@
     <numeric name="knee_cylinder_retracted_length" data="0.2006"/>
     <numeric name="knee_cylinder_stroke" data="0.08"/>
     <!-- Piston area [m^2] and supply pressure [Pa] the pins were sized for. -->
-    <numeric name="cylinder_piston_area" data="2.356e-4"/>
+    <numeric name="cylinder_piston_area" data="3.78e-4"/>
     <numeric name="cylinder_supply_pressure" data="21e6"/>
   </custom>
 
