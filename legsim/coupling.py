@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
+import numpy as np
 from dm_control import mjcf
 from dm_control.mjcf import Physics
 
@@ -103,6 +104,11 @@ def bind_cylinder(model: mujoco.MjModel, name: str, hdu: HduActuator) -> Cylinde
 class Coupling:
     """Advances a set of cylinders with MuJoCo, one physics step at a time.
 
+    The cylinders' states are bound into one array (`HduActuator.bind`) so
+    that `substeps` advances them all, and MuJoCo, in compiled code
+    (`legsim.coupling_jit`); with ``LEGSIM_JIT=0``, or where the compiled path
+    is unavailable, the same steps run in Python, with the same results.
+
     Attributes:
         model: The native `MjModel`.
         data: The native `MjData`.
@@ -113,6 +119,30 @@ class Coupling:
         self.model = model
         self.data = data
         self.cylinders = cylinders
+        self._bind()
+
+    def _bind(self) -> None:
+        from legsim import coupling_jit, plant_jit
+
+        cyl = self.cylinders
+        self._n = len(cyl)
+        self._state = np.zeros((self._n, len(plant_jit.STATE_FIELDS)))
+        for i, c in enumerate(cyl):
+            c.hdu.bind(self._state[i])
+        self._const = np.zeros((self._n, plant_jit.N_CONSTANTS))
+        for i, c in enumerate(cyl):
+            self._const[i] = plant_jit.constants_row(c.hdu.constants)
+        self._tendon = np.array([c.tendon for c in cyl], dtype=np.intp)
+        self._actuator = np.array([c.actuator for c in cyl], dtype=np.intp)
+        self._retracted = np.array([c.retracted_length for c in cyl], dtype=float)
+        d = self.data
+        self._kernel = None
+        if coupling_jit.available:
+            f1, f2 = coupling_jit.STEP_ADDRESSES
+            self._kernel = coupling_jit.substeps
+            self._args = (f1, f2, self.model._address, d._address, self._state, self._const,
+                          self._tendon, self._actuator, self._retracted, d.ten_length,
+                          d.ten_velocity, d.ctrl)
 
     def piston(self, c: Cylinder) -> tuple[float, float]:
         """Piston position [m] and velocity [m/s] of a cylinder (after ``mj_step1``)."""
@@ -125,11 +155,26 @@ class Coupling:
 
     def step2(self, dt: float) -> None:
         """Advance every cylinder's hydraulics over ``dt`` [s], apply forces, integrate."""
-        d = self.data
-        ten_len = d.ten_length
-        ten_vel = d.ten_velocity
-        ctrl = d.ctrl
-        for c in self.cylinders:
-            x = ten_len[c.tendon] - c.retracted_length
-            ctrl[c.actuator] = c.hdu.advance(x, ten_vel[c.tendon], dt)
-        mujoco.mj_step2(self.model, d)
+        self.substeps(1, dt)
+
+    def substeps(self, n: int, dt: float) -> None:
+        """``step2``, then ``n - 1`` times ``step1, step2``: the steps between two samples.
+
+        Args:
+            n: Number of physics steps, >= 1.
+            dt: Physics step [s].
+        """
+        if self._n != len(self.cylinders):
+            self._bind()
+        if self._kernel is not None:
+            self._kernel(n, dt, *self._args)
+            return
+        m, d = self.model, self.data
+        ten_len, ten_vel, ctrl = d.ten_length, d.ten_velocity, d.ctrl
+        for i in range(n):
+            if i:
+                mujoco.mj_step1(m, d)
+            for c in self.cylinders:
+                x = ten_len[c.tendon] - c.retracted_length
+                ctrl[c.actuator] = c.hdu.advance(x, ten_vel[c.tendon], dt)
+            mujoco.mj_step2(m, d)

@@ -8,7 +8,8 @@ controllers. The loop only sequences them::
         row = rig.sample(t_k)         sensors -> controllers -> held commands;
                                       the row of recorded signals
         rig.check(t_k, row)           divergence -> SimulationDiverged
-        N times: coupling.step2(dt); mj_step1 ...   physics with held commands
+        coupling.substeps(N, dt)      N physics steps with held commands:
+                                      step2, then (step1, step2) N - 1 times
 
 Signals are recorded into a preallocated array at the control rate. A run
 ends ``completed``, ``interrupted`` (Ctrl-C or SIGTERM) or ``diverged``; in
@@ -156,7 +157,8 @@ def simulate(
     status, message, k = "completed", "", 0
     every = max(1, n_ctrl // 100)
     wall0 = time.perf_counter()
-    step1, step2 = coupling.step1, coupling.step2
+    step1 = coupling.step1
+    substeps = coupling.substeps
     try:
         for k in range(n_ctrl):
             t = k * period
@@ -167,10 +169,7 @@ def simulate(
             if k == n_ctrl - 1:
                 k += 1
                 break
-            step2(timestep)
-            for _ in range(n_sub - 1):
-                step1()
-                step2(timestep)
+            substeps(n_sub, timestep)
             if progress is not None and k % every == 0:
                 progress(k / n_ctrl)
     except KeyboardInterrupt:

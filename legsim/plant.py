@@ -27,6 +27,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+import numpy as np
+
 from legsim import hydraulics as hy
 from legsim.params import HduParams
 
@@ -194,9 +196,15 @@ class HduActuator:
     It knows nothing of MuJoCo: the coupling hands it the piston position and
     velocity each physics step and applies the force it returns.
 
+    State and command live in one row of five floats (``x_v, v_v, p_1, p_2,
+    u``); a coupling may `bind` that row into its own array so that compiled
+    code advances many HDUs at once (`legsim.plant_jit`). Reading ``state``
+    always gives the current `HduState`; assigning it or ``u`` writes the row.
+
     Attributes:
         name: Label used as the signal prefix (``"hip"``, ``"tested"``).
         params: Physical parameters.
+        constants: Floats derived from ``params`` for the integrator.
         state: Current hydraulic state.
         u: Command voltage held by the controller [V].
     """
@@ -205,8 +213,35 @@ class HduActuator:
         self.name = name
         self.params = params
         self.constants = PlantConstants(params)
+        self._row = np.zeros(5)
         self.state = state if state is not None else equilibrium_state(params)
         self.u = 0.0
+
+    @property
+    def state(self) -> HduState:
+        """Current hydraulic state."""
+        return HduState._make(self._row[:4].tolist())
+
+    @state.setter
+    def state(self, s: HduState) -> None:
+        self._row[:4] = s
+
+    @property
+    def u(self) -> float:
+        """Command voltage held by the controller [V]."""
+        return float(self._row[4])
+
+    @u.setter
+    def u(self, value: float) -> None:
+        self._row[4] = value
+
+    def bind(self, row: np.ndarray) -> None:
+        """Keep state and command in ``row`` from now on (a view, shape (5,)).
+
+        The current values are copied into it first.
+        """
+        row[:] = self._row
+        self._row = row
 
     def advance(self, x: float, v: float, dt: float) -> float:
         """Integrate over ``dt`` [s] at piston position ``x`` [m], velocity ``v`` [m/s].
@@ -215,5 +250,7 @@ class HduActuator:
             The rod force at the end of the step [N].
         """
         c = self.constants
-        self.state = s = step(self.state, self.u, x, v, dt, c)
+        row = self._row
+        s = step(HduState._make(row[:4].tolist()), float(row[4]), x, v, dt, c)
+        row[:4] = s
         return piston_force(s, x + v * dt, v, c)
