@@ -48,6 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
     k = sub.add_parser("keys", help="list every configuration key with unit and range")
     k.add_argument("prefix", nargs="?", default="", help="only keys starting with this")
+    _add_bench_parser(sub)
+    _add_sweep_parser(sub)
     return p
 
 
@@ -107,6 +109,78 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return outcome.exit_code
 
 
+# --- bench -------------------------------------------------------------------
+
+def _add_bench_parser(sub) -> None:
+    b = sub.add_parser("bench", help="cost per physics step: closed loop against bare MuJoCo")
+    b.add_argument("scenarios", nargs="*", help="scenarios to measure (default: bench-*, leg-*)")
+    b.add_argument("--json", type=Path, default=None, metavar="PATH", help="also write JSON")
+    b.add_argument("--repeat", type=int, default=3, metavar="N",
+                   help="rounds per scenario, the median is reported (default 3)")
+    b.add_argument("--no-process", action="store_true",
+                   help="skip timing `legsim run` in a fresh process")
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from legsim.benchmark import format_table, run_bench
+    from legsim.outputs import write_json
+
+    if args.repeat < 1:
+        raise UsageError(f"--repeat {args.repeat}: must be >= 1")
+    for name in args.scenarios:
+        load_scenario(name)
+    result = run_bench(args.scenarios or None, args.repeat, process=not args.no_process)
+    print(format_table(result))
+    if args.json is not None:
+        write_json(args.json, result)
+    return 0
+
+
+# --- sweep -------------------------------------------------------------------
+
+def _add_sweep_parser(sub) -> None:
+    s = sub.add_parser("sweep", help="run a scenario over a parameter grid, in parallel")
+    s.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
+    s.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
+                   help="a swept key and its values; several --grid give their product")
+    s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a fixed override of every run")
+    s.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="local worker processes (default: CPU count)")
+    s.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="Dask scheduler, e.g. tcp://10.0.0.5:8786 (needs the cluster extra)")
+    s.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="output folder (default runs/sweep-<scenario>-<time>)")
+    s.add_argument("--metric", default=None, metavar="KEY", help="metric of the summary plot")
+    s.add_argument("--rrd", action="store_true", help="write each run's recording.rrd")
+    s.add_argument("--quiet", action="store_true", help="print nothing but errors")
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from legsim.progress import ProgressBar
+    from legsim.sweep import SweepError, parse_grid, sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: must be >= 1")
+    try:
+        grid = parse_grid(args.grid)
+        sets = dict(parse_assignment(a) for a in args.set)
+        name = Path(args.scenario).stem
+        out = args.out or Path("runs") / f"sweep-{name}-{time.strftime('%Y%m%d-%H%M%S')}"
+        bar = None if args.quiet else ProgressBar(f"sweep {name}")
+        res = sweep(args.scenario, grid, out, sets=sets, workers=args.workers,
+                    scheduler=args.scheduler, metric=args.metric, rrd=args.rrd,
+                    progress=None if bar is None else (lambda k, n: bar(k / n)))
+    except SweepError as e:
+        raise UsageError(str(e)) from None
+    if not args.quiet:
+        bad = sum(1 for r in res.rows if r.get("status") != "completed")
+        print(f"{len(res.rows)} runs ({res.ran} run now, {res.skipped} already done), "
+              f"{bad} not completed")
+        print(f"results: {res.csv_path}" + (f"\nplot: {res.plot_path}" if res.plot_path else ""))
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -120,6 +194,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_keys(args.prefix)
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "bench":
+            return _cmd_bench(args)
+        if args.command == "sweep":
+            return _cmd_sweep(args)
         _parser().print_help()
         return EXIT_USAGE
     except (UsageError, ConfigError, LoadFileError, ParameterError, ModelError) as e:

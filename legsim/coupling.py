@@ -143,6 +143,7 @@ class Coupling:
             self._args = (f1, f2, self.model._address, d._address, self._state, self._const,
                           self._tendon, self._actuator, self._retracted, d.ten_length,
                           d.ten_velocity, d.ctrl)
+            self._kernel(0, 0.0, *self._args)  # load (or compile) it now, not mid-run
 
     def piston(self, c: Cylinder) -> tuple[float, float]:
         """Piston position [m] and velocity [m/s] of a cylinder (after ``mj_step1``)."""
