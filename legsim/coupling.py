@@ -138,7 +138,7 @@ class Coupling:
         d = self.data
         self._kernel = None
         if coupling_jit.available:
-            f1, f2 = coupling_jit.STEP_ADDRESSES
+            f1, f2 = coupling_jit.STEP_ADDRESSES[:2]
             self._kernel = coupling_jit.substeps
             self._args = (f1, f2, self.model._address, d._address, self._state, self._const,
                           self._tendon, self._actuator, self._retracted, d.ten_length,

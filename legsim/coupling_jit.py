@@ -23,6 +23,7 @@ import sys
 from pathlib import Path
 
 import mujoco
+import numpy as np
 from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic
@@ -81,6 +82,36 @@ def substeps(n, dt, fn_step1, fn_step2, m, d, state, const, tendon, actuator, re
         _call_model_data(fn_step2, m, d)
 
 
+@njit(cache=True)
+def replay_kinematics(fn_kinematics, m, d, qpos, d_qpos, xpos, xquat, site_xpos, bodies,
+                      sites, out_pos, out_quat, out_site):
+    """Body poses and site positions along recorded joint positions (``mj_kinematics``).
+
+    Args:
+        fn_kinematics: Address of ``mj_kinematics``.
+        m: Address of the ``mjModel``.
+        d: Address of a scratch ``mjData``.
+        qpos: Recorded joint positions, shape (n, nq).
+        d_qpos: ``d.qpos``.
+        xpos: ``d.xpos``.
+        xquat: ``d.xquat``.
+        site_xpos: ``d.site_xpos``.
+        bodies: Body ids, shape (b,).
+        sites: Site ids, shape (s,).
+        out_pos: Output body positions, shape (n, b, 3) [m].
+        out_quat: Output body quaternions wxyz, shape (n, b, 4).
+        out_site: Output site positions, shape (n, s, 3) [m].
+    """
+    for i in range(qpos.shape[0]):
+        d_qpos[:] = qpos[i]
+        _call_model_data(fn_kinematics, m, d)
+        for j in range(bodies.shape[0]):
+            out_pos[i, j] = xpos[bodies[j]]
+            out_quat[i, j] = xquat[bodies[j]]
+        for j in range(sites.shape[0]):
+            out_site[i, j] = site_xpos[sites[j]]
+
+
 def _library() -> ctypes.CDLL | None:
     """The ``libmujoco`` the ``mujoco`` package loaded, or None if not found."""
     folder = Path(mujoco.__file__).parent
@@ -94,7 +125,7 @@ def _library() -> ctypes.CDLL | None:
     return None
 
 
-def _addresses() -> tuple[int, int] | None:
+def _addresses() -> tuple[int, ...] | None:
     lib = _library()
     if lib is None or not hasattr(mujoco.MjData, "_address"):
         return None
@@ -102,17 +133,40 @@ def _addresses() -> tuple[int, int] | None:
         lib.mj_versionString.restype = ctypes.c_char_p
         if lib.mj_versionString().decode() != mujoco.mj_versionString():
             return None
-        return (ctypes.cast(lib.mj_step1, ctypes.c_void_p).value,
-                ctypes.cast(lib.mj_step2, ctypes.c_void_p).value)
+        return tuple(ctypes.cast(getattr(lib, f), ctypes.c_void_p).value
+                     for f in ("mj_step1", "mj_step2", "mj_kinematics"))
     except AttributeError:
         return None
 
 
 STEP_ADDRESSES = _addresses() if os.environ.get("LEGSIM_JIT", "1") != "0" else None
-"""``(mj_step1, mj_step2)`` C addresses, or None when the compiled path is off."""
+"""``(mj_step1, mj_step2, mj_kinematics)`` C addresses, or None when the compiled
+path is off."""
 
 available = STEP_ADDRESSES is not None
 """Whether `Coupling` uses the compiled substeps."""
 
-jitcache.guard(substeps)
+jitcache.guard(substeps, replay_kinematics)
+
+
+def kinematics_along(model: mujoco.MjModel, qpos: np.ndarray, bodies: np.ndarray,
+                     sites: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """`replay_kinematics` on a scratch ``MjData``; None when the compiled path is off.
+
+    Returns:
+        Body positions (n, b, 3) [m], body quaternions wxyz (n, b, 4), site
+        positions (n, s, 3) [m].
+    """
+    if not available:
+        return None
+    d = mujoco.MjData(model)
+    n = qpos.shape[0]
+    pos = np.empty((n, bodies.size, 3))
+    quat = np.empty((n, bodies.size, 4))
+    site = np.empty((n, sites.size, 3))
+    replay_kinematics(STEP_ADDRESSES[2], model._address, d._address,
+                      np.ascontiguousarray(qpos, dtype=float), d.qpos, d.xpos, d.xquat,
+                      d.site_xpos, bodies.astype(np.intp), sites.astype(np.intp), pos, quat,
+                      site)
+    return pos, quat, site
 

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy import signal
 
 
 class LoadFileError(ValueError):
@@ -83,6 +82,8 @@ class LoadProfile:
         white = rng.standard_normal(n + 200)
         nyq = 0.5 / dt
         wc = min(self.bandwidth / nyq, 0.99)
+        from scipy import signal  # imported here: 1 s of start-up for one load kind
+
         sos = signal.butter(4, wc, output="sos")
         x = signal.sosfiltfilt(sos, white)[100:100 + n]
         peak = np.max(np.abs(x))

@@ -81,6 +81,13 @@ def log_geoms(rec: rr.RecordingStream, model: mujoco.MjModel, body: str, root: s
                                      colors=[[200, 200, 200]], fill_mode="solid"), static=True)
 
 
+def _compiled_kinematics(model, qpos, bodies, sites):
+    from legsim import coupling_jit
+
+    return coupling_jit.kinematics_along(model, np.asarray(qpos), np.array(bodies, np.intp),
+                                         np.array(sites, np.intp))
+
+
 def body_poses(
     model: mujoco.MjModel, qpos: np.ndarray, bodies: Sequence[str]
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -91,8 +98,11 @@ def body_poses(
         qpos: Joint positions, shape (n, nq).
         bodies: Body names.
     """
-    d = mujoco.MjData(model)
     ids = [element_id(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in bodies]
+    fast = _compiled_kinematics(model, qpos, ids, [])
+    if fast is not None:
+        return fast[0], fast[1]
+    d = mujoco.MjData(model)
     n = qpos.shape[0]
     pos = np.empty((n, len(ids), 3))
     quat = np.empty((n, len(ids), 4))
@@ -106,8 +116,11 @@ def body_poses(
 
 def site_positions(model: mujoco.MjModel, qpos: np.ndarray, sites: Sequence[str]) -> np.ndarray:
     """World positions (n, s, 3) [m] of ``sites`` along the recorded joint positions."""
-    d = mujoco.MjData(model)
     ids = [element_id(model, mujoco.mjtObj.mjOBJ_SITE, s) for s in sites]
+    fast = _compiled_kinematics(model, qpos, [], ids)
+    if fast is not None:
+        return fast[2]
+    d = mujoco.MjData(model)
     out = np.empty((qpos.shape[0], len(ids), 3))
     for i in range(qpos.shape[0]):
         d.qpos[:] = qpos[i]
