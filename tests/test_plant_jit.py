@@ -32,7 +32,7 @@ def test_compiled_step_is_bit_identical(x_v, p, xv, u):
     for dt in (1e-4, 1e-5):
         ref = step(s, u, x, v, dt, C)
         f_ref = piston_force(ref, x + v * dt, v, C)
-        row = np.array([*s, u])
+        row = np.array([*s, u, 0.0])  # STATE_FIELDS: state, command, undershoots
         f = plant_jit.advance_one(row, plant_jit.constants_row(C), x, v, dt)
         assert tuple(row[:4]) == tuple(ref)
         assert f == f_ref
@@ -42,7 +42,7 @@ def test_compiled_step_is_bit_identical(x_v, p, xv, u):
 def test_actuator_state_reads_through_a_bound_row():
     a = HduActuator("a", P)
     a.u = 2.5
-    bank = np.zeros((2, 5))
+    bank = np.zeros((2, len(plant_jit.STATE_FIELDS)))
     a.bind(bank[1])
     assert a.u == 2.5 and a.state == HduState(0.0, 0.0, MEAN, MEAN)
     bank[1, 2] = 1e7

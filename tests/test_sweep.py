@@ -66,9 +66,10 @@ def test_local_sweep_rows_statuses_and_skip_on_rerun(tmp_path):
 
 def test_a_run_failing_on_the_worker_is_an_error_row(tmp_path):
     bad = tmp_path / "bad.csv"
-    bad.write_text("t,F\n0,1\nnot,a number\n")
+    bad.write_text("t,F\n0,1\n1,2\n")
     cfg = load_scenario("bench-position-step", {**SETS, "load.kind": "table",
                                                 "load.file": str(bad)})
+    bad.write_text("t,F\n0,1\nnot,a number\n")  # broken after planning, before the worker reads it
     row = run_task(Task("x1", cfg.name, dict(cfg.values), {"load.kind": "table"}, None, False))
     assert row["status"] == "error" and row["run_id"] == "x1"
     assert "bad.csv" in row["error"]
