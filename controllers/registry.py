@@ -6,7 +6,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from controllers.base import Controller
-from controllers.position import PositionConfig, PositionController
+from controllers.position import PositionConfig
 from legsim.params import HduParams
 
 Factory = Callable[[Mapping[str, Any], HduParams, float], Controller]
@@ -47,6 +47,6 @@ def position_config(settings: Mapping[str, Any], model: HduParams) -> PositionCo
     return PositionConfig(kp=settings["kp"], kx=settings["kx"], u_max=model.command_max)
 
 
-@register("position")
-def _position(settings: Mapping[str, Any], model: HduParams, dt: float) -> Controller:
-    return PositionController(position_config(settings, model))
+# The modes' factories register themselves (position, stiffness, damping, impedance,
+# traditional-impedance); imported last because they use `register` above.
+from controllers import factories  # noqa: E402, F401

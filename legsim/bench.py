@@ -24,6 +24,7 @@ from legsim.params import HduParams
 from legsim.plant import HduActuator, equilibrium_state
 from legsim.recording import PlotGroup, RecordingLayout, Series
 from legsim.scene3d import log_moving_bodies
+from legsim.stall import stall_events
 
 BENCH_SCENE = REPO_ROOT / "models" / "test_bench" / "scene.xml"
 
@@ -167,7 +168,7 @@ class BenchRig(Rig):
         return bench_metrics(self.cfg, signals)
 
     def events(self, signals: dict[str, np.ndarray]) -> list[Event]:
-        """Reference steps and load releases."""
+        """Reference steps, load releases and stalls of the tested HDU (`legsim.stall`)."""
         ev = []
         cfg = self.cfg
         if cfg["reference.kind"] == "step":
@@ -175,6 +176,8 @@ class BenchRig(Rig):
                             f"reference step of {cfg['reference.amplitude'] * 1e3:g} mm"))
         if cfg["load.kind"] == "ramp" and cfg["load.release_time"] >= 0:
             ev.append(Event(cfg["load.release_time"], "release", "load released to zero"))
+        if signals["t"].size > 1:
+            ev.extend(stall_events("tested", signals["t"], signals["v_p"], self.params))
         return ev
 
     def recording_layout(self) -> RecordingLayout:

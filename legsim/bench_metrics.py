@@ -9,6 +9,7 @@ import numpy as np
 
 from legsim.config import Config
 from legsim.metrics import dynamic_stiffness, static_stiffness, step_metrics
+from legsim.paper_metrics import paper_metrics
 
 
 def bench_metrics(cfg: Config, s: dict[str, np.ndarray]) -> dict[str, Any]:
@@ -22,6 +23,7 @@ def bench_metrics(cfg: Config, s: dict[str, np.ndarray]) -> dict[str, Any]:
       has an offset, ``stiffness_static_N_per_m`` (mean force over mean
       deflection), both over whole periods after the first one. Deflection is
       ``x_r - x_p`` (a pressing load pushes the piston back).
+    * The paper's figures, `legsim.paper_metrics.paper_metrics`.
     """
     out: dict[str, Any] = {}
     t = s["t"]
@@ -50,4 +52,5 @@ def bench_metrics(cfg: Config, s: dict[str, np.ndarray]) -> dict[str, Any]:
                 out["stiffness_static_N_per_m"] = static_stiffness(t, s["F"], defl, f, t_start)
         else:
             out["stiffness_dynamic_N_per_m"] = math.nan
+    out.update(paper_metrics(cfg, s))
     return out

@@ -371,3 +371,8 @@ def list_scenarios() -> list[tuple[str, str]]:
             desc = f"(unreadable: {e})"
         out.append((p.stem, desc))
     return out
+
+
+# Keys and modes of the paper's controllers (config.register / extend_choices);
+# imported last because that module uses the names above.
+import controllers.settings  # noqa: E402, F401

@@ -51,7 +51,8 @@ def test_static_load_compresses_the_oil_column_by_F_over_k_h(run_flat):
     """
     hdu = dict(valve_leakage=0.0, internal_leakage=0.0, external_leakage=0.0, coulomb_friction=0.0,
                static_friction=0.0, viscous_friction=3000.0)
-    flat = {"sim.duration": 0.3, "controller.kp": 0.0, "load.kind": "step",
+    flat = {"sim.duration": 0.3, "controller.kp": 0.0, "controller.feedforward": False,
+            "load.kind": "step",
             "load.amplitude": 1000.0, "load.time": 0.01, "load.source": "ideal",
             **{f"hdu.{k}": v for k, v in hdu.items()}}
     r, rig = run_flat(flat)
