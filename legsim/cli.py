@@ -46,9 +46,54 @@ def _parser() -> argparse.ArgumentParser:
                    help="output directory (default runs/<scenario>-<time>)")
     r.add_argument("--no-rrd", action="store_true", help="do not write recording.rrd")
     r.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    _paper_parsers(sub)
     k = sub.add_parser("keys", help="list every configuration key with unit and range")
     k.add_argument("prefix", nargs="?", default="", help="only keys starting with this")
     return p
+
+
+def _paper_parsers(sub) -> None:
+    """``reproduce`` and ``baseline`` (the paper's experiments and regression baselines)."""
+    rp = sub.add_parser("reproduce", help="run every paper experiment; write report.md and "
+                        "one PNG per paper figure")
+    rp.add_argument("--out", type=Path, default=Path("docs/reproduction"),
+                    help="output directory (default docs/reproduction)")
+    rp.add_argument("--jobs", type=int, default=2, help="parallel runs (default 2)")
+    b = sub.add_parser("baseline", help="compare fresh runs with tests/baselines/ "
+                       "(exit 1 if a metric moved beyond tolerance), or --update them")
+    b.add_argument("names", nargs="*", metavar="SCENARIO", help="baselines (default all)")
+    b.add_argument("--update", action="store_true", help="rewrite the stored baselines")
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from legsim.reproduce import reproduce
+
+    report = reproduce(args.out, jobs=max(1, args.jobs), log=print)
+    print(f"report: {report}")
+    return 0
+
+
+def _cmd_baseline(args: argparse.Namespace) -> int:
+    from legsim import baseline as bl
+
+    try:
+        specs = bl.find(args.names)
+    except KeyError as e:
+        raise UsageError(str(e.args[0])) from None
+    moved = 0
+    for spec in specs:
+        fresh = bl.measure(spec)
+        old = bl.stored(spec)
+        if args.update or old is None:
+            bl.save(spec, fresh)
+            print(f"{spec.name}: {'written' if old is None else 'updated'} {spec.path}")
+            continue
+        moves = bl.compare(spec, old, fresh)
+        moved += bool(moves)
+        print(f"{spec.name}: {'MOVED' if moves else 'ok'}")
+        for m in moves:
+            print(f"  {m}")
+    return 1 if moved else 0
 
 
 def _sigterm(signum, frame):  # noqa: ARG001
@@ -120,6 +165,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_keys(args.prefix)
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "reproduce":
+            return _cmd_reproduce(args)
+        if args.command == "baseline":
+            return _cmd_baseline(args)
         _parser().print_help()
         return EXIT_USAGE
     except (UsageError, ConfigError, LoadFileError, ParameterError, ModelError) as e:
