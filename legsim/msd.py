@@ -2,17 +2,18 @@
 
 ``m x'' + C x' + K x = F(t)``, ``x`` the deflection [m] (positive when the
 force presses), driven by a sampled force record (the simulated load-cell
-signal), linearly interpolated, started at rest at ``F(t_0) / K``. Solved by
-SciPy's ``solve_ivp`` (Radau, implicit: with ``m`` = 1.5 kg and ``C`` = 1e5
-N s/m the fast pole is near 7e4 1/s), independently of the controllers'
-discretised filters. ``m = 0`` leaves ``C x' + K x = F``, ``m = C = 0`` the
-spring ``x = F / K``.
+signal), started at rest at ``F(t_0) / K``. Solved by SciPy's
+``signal.lsim``, which integrates the linear ODE exactly for the force
+interpolated linearly between the samples (first-order hold): independent of
+the controllers' own discretised filters, and free of the step-size trouble a
+general ODE solver has with the kinks of an interpolated input. ``m = 0``
+leaves ``C x' + K x = F``, ``m = C = 0`` the spring ``x = F / K``.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy import signal
 
 
 def msd_response(t: np.ndarray, force: np.ndarray, mass: float, damping: float,
@@ -20,7 +21,7 @@ def msd_response(t: np.ndarray, force: np.ndarray, mass: float, damping: float,
     """Deflection of the ideal mass-spring-damper on the samples ``t``.
 
     Args:
-        t: Sample times [s], increasing, shape (n,).
+        t: Sample times [s], evenly spaced, increasing, shape (n,).
         force: Force on the samples [N], shape (n,).
         mass: ``m`` [kg], >= 0.
         damping: ``C`` [N s/m], >= 0.
@@ -34,24 +35,15 @@ def msd_response(t: np.ndarray, force: np.ndarray, mass: float, damping: float,
     x0 = float(force[0]) / stiffness
     if mass <= 0.0 and damping <= 0.0:
         return force / stiffness
-    step = float(np.min(np.diff(t))) if t.size > 1 else 1.0
-
-    def f_of(tt: float) -> float:
-        return float(np.interp(tt, t, force))
-
     if mass > 0.0:
-        def rhs(tt, y):
-            return [y[1], (f_of(tt) - damping * y[1] - stiffness * y[0]) / mass]
-        y0 = [x0, 0.0]
+        a = [[0.0, 1.0], [-stiffness / mass, -damping / mass]]
+        b = [[0.0], [1.0 / mass]]
+        c, z0 = [[1.0, 0.0]], [x0, 0.0]
     else:
-        def rhs(tt, y):
-            return [(f_of(tt) - stiffness * y[0]) / damping]
-        y0 = [x0]
-    sol = solve_ivp(rhs, (t[0], t[-1]), y0, method="Radau", t_eval=t, max_step=step,
-                    rtol=1e-8, atol=1e-12)
-    if not sol.success:
-        raise RuntimeError(f"mass-spring-damper solve failed: {sol.message}")
-    return sol.y[0]
+        a, b, c, z0 = [[-stiffness / damping]], [[1.0 / damping]], [[1.0]], [x0]
+    sys = signal.StateSpace(np.array(a), np.array(b), np.array(c), np.zeros((1, 1)))
+    _, x, _ = signal.lsim(sys, force, t - t[0], X0=np.array(z0), interp=True)
+    return np.asarray(x, dtype=float)
 
 
 def msd_amplitude(frequency: float, force_amplitude: float, mass: float, damping: float,

@@ -13,7 +13,7 @@ deflection is ``d = x_r - x_p`` [m] (a pressing load retracts the piston).
   ``load.time``.
 * ``msd_error_max_m``, ``msd_error_rms_m`` (modes with a desired spring:
   stiffness, impedance, traditional-impedance): ``d`` against the ideal
-  ``m_D x'' + C_D x' + K_D x = F`` (`legsim.msd`) driven by the recorded
+  ``m_D x'' + C_D x' + K_D x = F`` (`legsim.msd`, SciPy) driven by the recorded
   load-cell force, from ``load.time``, leaving out the
   ``STALL_MIN_DURATION_S`` (20 ms) after a release, the oil's spring-back
   that no controller can follow.

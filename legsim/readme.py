@@ -24,9 +24,22 @@ def scenario_table() -> str:
     return "\n".join(rows)
 
 
+def reproduction_table() -> str:
+    """The table of ``docs/reproduction/report.md`` (written by ``legsim reproduce``)."""
+    report = REPO_ROOT / "docs" / "reproduction" / "report.md"
+    if not report.is_file():
+        return "(run `legsim reproduce` to generate docs/reproduction/report.md)"
+    lines = report.read_text(encoding="utf-8").splitlines()
+    table = [ln for ln in lines if ln.startswith("|")]
+    figs = [ln[ln.index("(") + 1:-1] for ln in lines if ln.startswith("![")]
+    links = ", ".join(f"[{f}](docs/reproduction/{f})" for f in figs)
+    return "\n".join(table) + ("\n\nFigures: " + links if links else "")
+
+
 GENERATORS: dict[str, Callable[[], str]] = {
     "params": parameter_table,
     "scenarios": scenario_table,
+    "reproduction": reproduction_table,
 }
 
 

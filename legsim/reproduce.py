@@ -156,7 +156,7 @@ def _rows(R: dict[str, dict]) -> tuple[list[tuple[str, ...]], dict[str, Any]]:
                      f"{_f(k, 1, '.4g')} N/m", _pct(k, kd)))
     rises = [m[f"damp{i}"].get("rise_time_s") for i in range(3)]
     for i, c in enumerate((0, 5e4, 1e5)):
-        rows.append((f"Damping, no load, C_D = {c:.0e} N s/m (velocity law, K_ref = 1e6)", "16",
+        rows.append((f"Damping, no load, C_D = {c:g} N s/m (velocity law, K_ref = 1e6)", "16",
                      f"{PAPER_VALUES['rise_ms'][i]:g} ms", f"{_f(rises[i], 1e3, '.0f')} ms",
                      _pct(rises[i] * 1e3 if rises[i] else None, PAPER_VALUES['rise_ms'][i])))
     n["rise_ratio"] = [r / rises[0] if r and rises[0] else math.nan for r in rises]
