@@ -20,6 +20,12 @@ from legsim.msd import msd_response  # noqa: E402
 SETS = {1: "C_D = 5e4 N s/m, K_D = 1e6 N/m", 2: "C_D = 1e5 N s/m, K_D = 2e6 N/m"}
 
 
+def _headroom(ax, factor: float = 1.8) -> None:
+    """Room above the curves for a legend in the upper corners."""
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, lo + factor * (hi - lo))
+
+
 def _save(fig, out: Path, name: str) -> str:
     fig.tight_layout()
     fig.savefig(out / name, dpi=110)
@@ -166,7 +172,9 @@ def fig20(R, out: Path) -> str:
         ax2.set_ylabel("load force F [N]", color="C3")
         ax.set(title=SETS[i], xlabel="time t [s]", ylabel="deflection x_r - x_p [mm]")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="lower left")
+        _headroom(ax, 1.5)
+        _headroom(ax2, 1.5)
+        ax.legend(fontsize=8, loc="upper left")
     fig.suptitle("Fig. 20: impedance control, 2 Hz 1000 N sine load (paper: about 0.8 and 0.4 mm)")
     return _save(fig, out, "fig20_impedance_sine.png")
 
@@ -203,6 +211,7 @@ def fig24(R, out: Path) -> str:
         axes[1].plot(r["s"]["t"], _msd_mm(r), label=SETS[i])
     axes[0].set(title="a, b) typical (ramp, released) load force")
     axes[1].set(title="c, d) 2 Hz 1000 N sine load force")
+    _headroom(axes[1], 1.4)
     for ax in axes:
         ax.set(xlabel="time t [s]", ylabel="MSD deflection [mm]")
         ax.grid(alpha=0.3)

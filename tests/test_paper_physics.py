@@ -136,3 +136,44 @@ def test_release_springs_back_equally_then_impedance_follows_the_ideal(run_scena
     assert defl["stiffness"][j] < 0.8 * x[j]
     for r, rig in runs.values():
         assert rig.metrics(r.signals)["stall_events"] == 0
+
+
+PAPER_SCENARIOS = ["bench-observer-sine", "bench-feedforward-step", "bench-stiffness-ramp",
+                   "bench-damping-step", "bench-damping-step-loaded", "bench-impedance-release",
+                   "bench-impedance-sine", "bench-impedance-random"]
+
+
+@pytest.mark.parametrize("name", PAPER_SCENARIOS)
+def test_every_paper_scenario_takes_a_csv_load_table(run_scenario, tmp_path, name):
+    table = tmp_path / "load.csv"
+    table.write_text("t,F\n0,0\n0.05,0\n0.1,400\n0.2,-300\n")
+    r, rig = run_scenario(name, **{"load.kind": "table", "load.file": str(table),
+                                   "sim.duration": 0.25})
+    s = r.signals
+    assert np.max(np.abs(s["F_ref"] - np.interp(s["t"], [0, 0.05, 0.1, 0.2],
+                                                 [0, 0, 400, -300]))) < 1e-9
+    m = rig.metrics(s)
+    assert m["stall_events"] == 0 and np.isfinite(m["observer_error_rms_pa"])
+
+
+def test_stalls_are_counted_and_logged_as_events(run_scenario):
+    r, rig = run_scenario("bench-damping-step", **{"sim.duration": 0.1})
+    s = dict(r.signals)
+    v = np.zeros_like(s["t"])
+    v[5:40] = 1.0  # 35 ms at 1 m/s: beyond the stall speed for longer than 20 ms
+    s["v_p"] = v
+    ev = [e for e in rig.events(s) if e.kind == "stall"]
+    assert len(ev) == 1 and ev[0].level == "WARN"
+    assert rig.metrics(s)["stall_events"] == 1
+
+
+@pytest.mark.parametrize("c_d", [5e4, 1e5])
+def test_literal_damping_law_does_not_give_the_papers_damper(run_scenario, c_d):
+    """Eqs. (24)-(34) as written limit-cycle on the 5 mm step (see the report)."""
+    r, _ = run_scenario("bench-damping-step", **{"controller.damping": c_d,
+                                                 "controller.damping_law": "literal"})
+    s = r.signals
+    m = step_metrics(s["t"], s["x_p"], s["v_p"], 0.025, 0.030, 0.05)
+    tail_speed = np.std(s["v_p"][-300:])
+    print(f"C_D {c_d:g}: rise {m.rise_time_s}, speed std over the last 0.3 s {tail_speed:.3f} m/s")
+    assert not (0.1 < m.rise_time_s < 1.0) or tail_speed > 0.01
