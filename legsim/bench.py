@@ -197,11 +197,12 @@ class BenchRig(Rig):
             # force on the tested rod at the load cell: pressing points to -x
             n = qpos.shape[0]
             vec = np.zeros((n, 3))
-            vec[:, 0] = -signals["F"] * 5e-5
+            vec[:, 0] = -signals["F"] * 1e-4  # [m/N]: 1000 N is 0.1 m
             org = np.zeros((n, 3))
             org[:, 0] = qpos[:, 0] + 0.02
-            org[:, 2] = 0.03
-            rec.log("scene/load_cell_force", rr.Arrows3D(vectors=[[0, 0, 0]],
+            org[:, 2] = 0.045  # above the rods and the load cell
+            # Only style is static: a static ``vectors`` would hide the logged ones.
+            rec.log("scene/load_cell_force", rr.Arrows3D.from_fields(
                     colors=[[230, 60, 40]], radii=0.003), static=True)
             rec.send_columns("scene/load_cell_force", indexes=[times],
                              columns=rr.Arrows3D.columns(vectors=vec, origins=org))
@@ -230,5 +231,5 @@ class BenchRig(Rig):
             ),
             scene=scene,
             scene_title="Test bench (tested HDU left, load HDU right)",
-            eye=((0.05, -0.55, 0.22), (0.0, 0.0, 0.0)),
+            eye=((0.12, -0.72, 0.28), (0.0, 0.0, -0.02)),
         )

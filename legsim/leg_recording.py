@@ -13,8 +13,9 @@ from legsim.scene3d import CylinderVisual, log_cylinders, log_moving_bodies
 if TYPE_CHECKING:
     from legsim.leg import LegRig
 
-GROUND_FORCE_SCALE = 5e-4
-"""Length of the ground-reaction arrow per newton [m/N] (the weight, 311 N, is 0.16 m)."""
+GROUND_FORCE_SCALE = 2.5e-4
+"""Length of the ground-reaction arrow per newton [m/N] (the weight, 311 N, is 78 mm; a 4 kN
+impact peak, 1 m, still fits the 3D view)."""
 
 BLUE, ORANGE, GREEN, RED, GREY, PURPLE = ((31, 119, 180), (255, 127, 14), (44, 160, 44),
                                           (214, 39, 40), (127, 127, 127), (148, 103, 189))
@@ -34,18 +35,20 @@ def cylinder_visuals(rig: LegRig) -> tuple[CylinderVisual, ...]:
 
 
 def _hdu_plots(n: str, u_max: float, x_max: float) -> tuple[PlotGroup, ...]:
+    """Pressures, piston and valve of one HDU: three views, one unit each."""
     return (
         PlotGroup(f"{n} pressures [MPa]", f"plots/{n}/pressure", (
-            Series(f"{n}.p_1", f"{n} p_1 [MPa]", 1e-6, BLUE),
-            Series(f"{n}.p_2", f"{n} p_2 [MPa]", 1e-6, ORANGE),
-            Series(f"{n}.p_L", f"{n} p_L [MPa]", 1e-6, GREEN),
-            Series(f"{n}.p_L_hat", f"{n} p_L observed [MPa]", 1e-6, RED))),
-        PlotGroup(f"{n} piston [mm], spool and command [% full scale]", f"plots/{n}/piston", (
-            Series(f"{n}.x_r", f"{n} x_r reference [mm]", 1e3, GREY),
-            Series(f"{n}.x_D", f"{n} x_D desired [mm]", 1e3, ORANGE),
-            Series(f"{n}.x_p", f"{n} x_p piston [mm]", 1e3, BLUE),
-            Series(f"{n}.x_v", f"{n} spool [%]", 100.0 / x_max, GREEN),
-            Series(f"{n}.u", f"{n} command [%]", 100.0 / u_max, PURPLE))),
+            Series(f"{n}.p_1", "p_1 [MPa]", 1e-6, BLUE),
+            Series(f"{n}.p_2", "p_2 [MPa]", 1e-6, ORANGE),
+            Series(f"{n}.p_L", "p_L [MPa]", 1e-6, GREEN),
+            Series(f"{n}.p_L_hat", "p_L obs. [MPa]", 1e-6, RED))),
+        PlotGroup(f"{n} piston [mm]", f"plots/{n}/piston", (
+            Series(f"{n}.x_r", "x_r ref. [mm]", 1e3, GREY),
+            Series(f"{n}.x_D", "x_D desired [mm]", 1e3, ORANGE),
+            Series(f"{n}.x_p", "x_p piston [mm]", 1e3, BLUE))),
+        PlotGroup(f"{n} valve [% of full scale]", f"plots/{n}/valve", (
+            Series(f"{n}.x_v", "spool x_v [%]", 100.0 / x_max, GREEN),
+            Series(f"{n}.u", "command [%]", 100.0 / u_max, PURPLE))),
     )
 
 
@@ -77,25 +80,27 @@ def leg_layout(rig: LegRig) -> RecordingLayout:
         vec = np.zeros((n, 3))
         vec[:, 2] = signals["foot_force_z"] * GROUND_FORCE_SCALE
         org = np.column_stack([signals["foot_x"], np.zeros(n), signals["foot_z"] - radius])
-        rec.log("scene/ground_reaction", rr.Arrows3D(vectors=[[0, 0, 0]], colors=[RED],
-                                                     radii=0.006), static=True)
+        # Only style is static: a static ``vectors`` would hide the logged ones at every time.
+        rec.log("scene/ground_reaction", rr.Arrows3D.from_fields(colors=[RED], radii=0.006),
+                static=True)
         rec.send_columns("scene/ground_reaction", indexes=[times],
                          columns=rr.Arrows3D.columns(vectors=vec, origins=org))
 
     xm = rig.params["hip"].spool_max
-    plots = (
-        PlotGroup("Carriage (hip) and foot height [mm]", "plots/leg/height", (
-            Series("carriage_z", "carriage z [mm]", 1e3, BLUE),
+    plots = (  # three columns, row by row: the leg, then the knee HDU, then the hip HDU
+        PlotGroup("Heights [mm]", "plots/leg/height", (
+            Series("carriage_z", "carriage (hip) z [mm]", 1e3, BLUE),
             Series("foot_z", "foot centre z [mm]", 1e3, ORANGE))),
-        PlotGroup("Forces [N]: ground reaction, cylinders (positive pressing), carriage load",
-                  "plots/leg/force", (
-                      Series("foot_force_z", "ground reaction z [N]", 1.0, RED),
-                      Series("hip.F", "hip F [N]", 1.0, BLUE),
-                      Series("knee.F", "knee F [N]", 1.0, GREEN),
-                      Series("carriage_force_z", "pulse on carriage [N]", 1.0, GREY))),
+        PlotGroup("Ground force [N]", "plots/leg/force", (
+            Series("foot_force_z", "ground reaction z [N]", 1.0, RED),
+            Series("carriage_force_z", "pulse on carriage [N]", 1.0, GREY))),
+        PlotGroup("Cylinder forces [N]", "plots/leg/cylinder_force", (
+            Series("knee.F", "knee F, + presses [N]", 1.0, GREEN),
+            Series("hip.F", "hip F, + presses [N]", 1.0, BLUE))),
         *_hdu_plots("knee", rig.params["knee"].command_max, xm),
         *_hdu_plots("hip", rig.params["hip"].command_max, xm),
     )
     return RecordingLayout(plots=plots, scene=scene,
                            scene_title="Hydraulic leg (ground reaction in red)",
-                           eye=((0.0, -1.8, 0.55), (0.0, 0.0, 0.35)))
+                           eye=((0.5, -1.15, 0.68), (0.0, 0.0, 0.36)), plot_columns=3,
+                           plot_row_shares=(4, 3, 3))

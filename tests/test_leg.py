@@ -336,7 +336,7 @@ def test_recording_has_the_leg_the_cylinders_and_the_ground_reaction(tmp_path):
     paths = {str(c.entity_path) for c in RrdReader(tmp_path / "run" / "recording.rrd").stream()}
     for p in ("/scene/carriage", "/scene/thigh", "/scene/shank", "/scene/hip_cylinder/rod",
               "/scene/knee_cylinder/barrel", "/scene/ground_reaction", "/scene/floor",
-              "/plots/knee/pressure/knee_p_L_hat", "/plots/hip/piston/hip_x_v", "/events"):
+              "/plots/knee/pressure/knee_p_L_hat", "/plots/hip/valve/hip_x_v", "/events"):
         assert p in paths, (p, sorted(paths))
 
 
