@@ -2,7 +2,9 @@
 
 Exit codes: 0 success; 2 bad input (one line on stderr, no traceback unless
 ``--debug``); 3 the simulation diverged (outputs kept up to that time); 130
-interrupted (outputs kept, marked interrupted).
+interrupted (outputs kept, marked interrupted); 4 ``snapshot`` only: the Rerun
+viewer could not start, did not load the recording in time, or a view reported
+an error (one line saying what to do).
 """
 
 from __future__ import annotations
@@ -47,9 +49,51 @@ def _parser() -> argparse.ArgumentParser:
     for sp in (r,):
         sp.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="show tracebacks")
+    _add_snapshot_parser(sub)
     k = sub.add_parser("keys", help="list every configuration key with unit and range")
     k.add_argument("prefix", nargs="?", default="", help="only keys starting with this")
     return p
+
+
+# --- legsim snapshot (legsim/run_snapshot.py) -------------------------------------------------
+EXIT_VIEWER = 4
+
+
+def _add_snapshot_parser(sub) -> None:
+    s = sub.add_parser("snapshot", help="pictures of a run in the real Rerun viewer, headless")
+    s.add_argument("run_dir", type=Path, help="output directory of 'legsim run'")
+    s.add_argument("--time", type=float, default=None, metavar="T",
+                   help="time cursor [s] (default: the most telling moment: peak ground force, "
+                        "load release, reference step + rise time, else mid-run)")
+    s.add_argument("--out", type=Path, default=None, help="folder (default RUN_DIR/snapshots)")
+    s.add_argument("--size", default="1600x900", metavar="WxH", help="viewer size [px]")
+    s.add_argument("--timeout", type=float, default=60.0, metavar="S",
+                   help="bound on the whole snapshot [s]")
+
+
+def _cmd_snapshot(args: argparse.Namespace) -> int:
+    from legsim.run_snapshot import RunDirError, snapshot_run
+    from legsim.snapshot import SnapshotError
+
+    try:
+        w, h = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"--size {args.size}: expected WxH, e.g. 1600x900") from None
+    try:
+        result, moment = snapshot_run(args.run_dir, args.time, args.out, (w, h), args.timeout)
+    except RunDirError as e:
+        raise UsageError(str(e)) from e
+    except SnapshotError as e:
+        print(f"legsim: snapshot failed: {e}", file=sys.stderr)
+        return EXIT_VIEWER
+    print(f"t = {moment.time_s:.4g} s ({moment.reason}), {len(result.view_pngs)} views, "
+          f"{result.wall_time_s:.1f} s")
+    print(f"viewer: {result.viewer_png}")
+    for name, png in sorted(result.view_pngs.items()):
+        print(f"  {name}: {png}")
+    print(f"open interactively: rerun {args.run_dir / 'recording.rrd'}")
+    return 0
+# --- end legsim snapshot ------------------------------------------------------------------------
 
 
 def _sigterm(signum, frame):  # noqa: ARG001
@@ -126,6 +170,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_keys(args.prefix)
         if args.command == "run":
             return _cmd_run(args)
+        if args.command == "snapshot":
+            return _cmd_snapshot(args)
         _parser().print_help()
         return EXIT_USAGE
     except (UsageError, ConfigError, LoadFileError, ParameterError, ModelError) as e:
