@@ -231,5 +231,5 @@ class BenchRig(Rig):
             ),
             scene=scene,
             scene_title="Test bench (tested HDU left, load HDU right)",
-            eye=((0.12, -0.72, 0.28), (0.0, 0.0, -0.02)),
+            eye=((0.1, -0.6, 0.24), (0.0, 0.0, -0.03)),
         )
