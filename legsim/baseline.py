@@ -118,6 +118,19 @@ SPECS: list[BaselineSpec] = [
                                    "msd_error_max_m": Tolerance(0.1, 5e-6)}),
     _spec("bench-impedance-random", {"msd_error_max_m": Tolerance(0.1, 5e-6),
                                      "msd_error_rms_m": Tolerance(0.1, 2e-6)}),
+    _spec("leg-drop", {"peak_ground_force_N": Tolerance(0.05), "max_compression_m":
+                       Tolerance(0.05, 1e-3), "settling_time_s": Tolerance(0.1, 0.02),
+                       "stall_events": EXACT}),
+    _spec("leg-drop-impedance", {"peak_ground_force_N": Tolerance(0.05),
+                                 "max_compression_m": Tolerance(0.05, 1e-3),
+                                 "stall_events": EXACT}, "leg-drop",
+          **{"controller.mode": "impedance"}),
+    _spec("leg-stance", {"steady_ground_force_N": Tolerance(0.005),
+                         "max_compression_m": Tolerance(0.1, 2e-4), "stall_events": EXACT}),
+    _spec("leg-trapdoor", {"hip.peak_speed_m_per_s": Tolerance(0.1, 0.005),
+                           "knee.peak_speed_m_per_s": Tolerance(0.1, 0.005),
+                           "stall_events": EXACT}, None,
+          **{"controller.mode": "stiffness"}),
 ]
 """The registered baselines, in order."""
 

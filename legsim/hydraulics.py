@@ -191,6 +191,7 @@ def chamber_pressure_rates(
     area: float,
     c_ip: float,
     c_ep: float,
+    beta_refill: float = 0.0,
 ) -> tuple[float, float]:
     """Pressure build-up in the two chambers (paper's continuity equations) [Pa/s].
 
@@ -198,6 +199,12 @@ def chamber_pressure_rates(
 
         dp1/dt = beta_1 / V_1 (Q1 - A_p v - C_ip (p1 - p2) - C_ep p1)
         dp2/dt = beta_2 / V_2 (-Q2 + A_p v + C_ip (p1 - p2) - C_ep p2)
+
+    A chamber whose net flow is inward uses at least ``beta_refill``: a
+    cavitated chamber (modulus near zero at ``p_cav``) re-pressurises as soon
+    as oil flows in, instead of staying trapped at ``p_cav``. The vapour
+    volume is not tracked. ``dp/dt`` stays continuous in the flow, since both
+    branches give zero at zero net flow.
 
     Args:
         p_1: Chamber 1 pressure [Pa].
@@ -212,14 +219,19 @@ def chamber_pressure_rates(
         area: Piston area [m^2].
         c_ip: Internal (cross-piston) leakage coefficient [m^3/(s Pa)].
         c_ep: External leakage coefficient [m^3/(s Pa)].
+        beta_refill: Least modulus of a chamber that oil flows into [Pa].
 
     Returns:
         ``(dp1/dt, dp2/dt)`` [Pa/s].
     """
     q_int = c_ip * (p_1 - p_2)
-    dp1 = beta_1 / v_1 * (q_1 - area * v - q_int - c_ep * p_1)
-    dp2 = beta_2 / v_2 * (-q_2 + area * v + q_int - c_ep * p_2)
-    return dp1, dp2
+    n1 = q_1 - area * v - q_int - c_ep * p_1
+    n2 = -q_2 + area * v + q_int - c_ep * p_2
+    if n1 > 0.0 and beta_1 < beta_refill:
+        beta_1 = beta_refill
+    if n2 > 0.0 and beta_2 < beta_refill:
+        beta_2 = beta_refill
+    return beta_1 / v_1 * n1, beta_2 / v_2 * n2
 
 
 def spool_acceleration(

@@ -93,6 +93,11 @@ class LegRig(Rig):
         self.touch_adr = int(m.sensor_adr[element_id(m, mujoco.mjtObj.mjOBJ_SENSOR,
                                                      "foot_touch")])
         self.hold_eq = element_id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "carriage_hold")
+        self.foot_geom = element_id(m, mujoco.mjtObj.mjOBJ_GEOM, "foot")
+        self.dofs = [int(m.jnt_dofadr[element_id(m, jnt, j)])
+                     for j in ("hip_joint", "knee_joint")]
+        self._jacp = np.zeros((3, m.nv))
+        self._wrench = np.zeros(6)
         home = m.key_qpos[element_id(m, mujoco.mjtObj.mjOBJ_KEY, "home")]
         self.home_height = float(home[self.qadr[0]])
         s = cfg.section("leg")
@@ -229,13 +234,57 @@ class LegRig(Rig):
             d.eq_active[self.hold_eq] = 1
         self.trapdoor_open = True
 
+    def foot_force(self) -> tuple[float, float]:
+        """Ground reaction on the foot, world x and z [N] (a foot load cell).
+
+        Sum of `mj_contactForce` over the foot's contacts, rotated from each
+        contact frame (rows: normal, tangent 1, tangent 2) to the world.
+        """
+        m, d = self.model, self.data
+        fx = fz = 0.0
+        for i in range(d.ncon):
+            con = d.contact[i]
+            if con.geom1 != self.foot_geom and con.geom2 != self.foot_geom:
+                continue
+            mujoco.mj_contactForce(m, d, i, self._wrench)
+            frame = con.frame.reshape(3, 3)
+            f = frame.T @ self._wrench[:3]  # force on geom2 from geom1, world frame
+            sign = 1.0 if con.geom2 == self.foot_geom else -1.0
+            fx += sign * float(f[0])
+            fz += sign * float(f[2])
+        return fx, fz
+
+    def cylinder_loads(self, q_hip: float, q_knee: float) -> tuple[float, float]:
+        """Load on each cylinder [N], positive pressing (the force it must push to hold).
+
+        ``F_j = (G_j - J_j^T f) / r_j``: the joint's gravity and velocity bias
+        torque ``G_j`` (``qfrc_bias`` of its links, no acceleration term), less
+        the torque of the ground reaction ``f`` through the foot Jacobian
+        ``J_j``, over the cylinder's moment arm ``r_j = dL/dq``. This is what a
+        load cell would read quasi-statically, without the links' inertial
+        force: fed back through the compliance law, that inertial term makes
+        the leg's position-based impedance oscillate (the reflected link
+        inertia, tens of kg at the cylinder, on the virtual spring K_D,
+        resonates inside the position loop's bandwidth).
+        """
+        m, d = self.model, self.data
+        fx, fz = self.foot_force()
+        jac = self._jacp
+        mujoco.mj_jacSite(m, d, jac, None, self.foot_site)
+        out = []
+        for dof, name, q in ((self.dofs[0], "hip", q_hip), (self.dofs[1], "knee", q_knee)):
+            r = lk.moment_arm(self.geom, name, q)
+            out.append((float(d.qfrc_bias[dof]) - jac[0, dof] * fx - jac[2, dof] * fz) / r)
+        return out[0], out[1]
+
     def sample(self, k: int, t: float) -> tuple[float, ...]:
         """See `Rig.sample`."""
         c, d = self.coupling, self.data
         ch, ck = self.cyl
         xh, vh = c.piston(ch)
         xk, vk = c.piston(ck)
-        fh, fk = float(d.ctrl[ch.actuator]), float(d.ctrl[ck.actuator])
+        qp = d.qpos
+        fh, fk = self.cylinder_loads(float(qp[self.qadr[1]]), float(qp[self.qadr[2]]))
         if 0.0 <= self.trapdoor_time <= t and not self.trapdoor_open:
             self._open_trapdoor()
         load = float(self.pulse[k])

@@ -36,8 +36,19 @@ body; a relative stiffness k L / (m g) of 10 to 30 with L = 0.46 m and m g = 311
 control (x_D = x_r - F / K_D on a proportional position loop, 100 Hz valve) stands still
 on the 2.1e5 N/m rubber foot: at 1e4 N/m the loop gain k_foot / K_z of about 20 makes the
 foot chatter on the rubber at about 100 Hz (measured with a test law, 2026-12-14).
-Horizontal 2e4 N/m. Damping 800 / 1000 N s/m: a damping ratio of about 0.5 for the
-31.7 kg supported mass on 2e4 N/m (2 zeta sqrt(k m) = 796 N s/m)."""
+Horizontal 2e4 N/m. Damping 300 / 400 N s/m: a damping ratio of about 0.2 for the
+31.7 kg supported mass on 2e4 N/m (2 zeta sqrt(k m) = 796 N s/m at zeta = 0.5). A
+damper adds c v0 to the ground force at touchdown (1600 N for 800 N s/m at 2 m/s), so a
+heavily damped leg lands harder than a position-controlled one; 0.2 keeps the impact
+below the position loop's and still damps the rebound.
+
+Mapping: by default (leg.impedance_space = "cylinder") each HDU gets the diagonal of
+J_c^T K J_c and J_c^T D J_c, with no cross-coupling; the full foot-space compliance
+("foot"), which shifts each HDU's reference by the other HDU's load, oscillated in the air
+at the default gains (3 mm of x_D at about 50 Hz, measured 2026-12-14). The leg
+scenarios also turn the eq. (19) feedforward off: on the leg its load-rate term, fed by
+the ground reaction on the stiff rubber foot, made the standing foot chatter (ground
+force std 660 N with it, 0 without, position mode)."""
 
 
 def _leg_hdu_keys(prefix: str) -> list[Key]:
@@ -54,7 +65,7 @@ def _leg_hdu_keys(prefix: str) -> list[Key]:
 LEG_KEYS: list[Key] = [
     *_leg_hdu_keys("hip"),
     *_leg_hdu_keys("knee"),
-    Key("leg.impedance_space", "foot", "", "how the foot impedance reaches the cylinders: "
+    Key("leg.impedance_space", "cylinder", "", "how the foot impedance reaches the cylinders: "
         "'foot' = full foot-space stiffness (cross-coupling through the references), "
         "'cylinder' = the diagonal of J_c^T K J_c per HDU, no coupling",
         choices=("foot", "cylinder")),
@@ -62,8 +73,8 @@ LEG_KEYS: list[Key] = [
         "FOOT_STIFFNESS_NOTE)", 0.0, 1e8, lo_open=True),
     Key("leg.foot_stiffness_x", 2e4, "N/m", "desired horizontal foot stiffness", 0.0, 1e8,
         lo_open=True),
-    Key("leg.foot_damping_z", 800.0, "N s/m", "desired vertical foot damping", 0.0, 1e7),
-    Key("leg.foot_damping_x", 1000.0, "N s/m", "desired horizontal foot damping", 0.0, 1e7),
+    Key("leg.foot_damping_z", 300.0, "N s/m", "desired vertical foot damping", 0.0, 1e7),
+    Key("leg.foot_damping_x", 400.0, "N s/m", "desired horizontal foot damping", 0.0, 1e7),
     Key("leg.foot_offset_x", 0.0, "m", "foot reference minus the home foot position, x",
         -0.3, 0.3),
     Key("leg.foot_offset_z", 0.0, "m", "foot reference minus the home foot position, z "

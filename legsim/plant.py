@@ -50,7 +50,8 @@ class PlantConstants:
     """Floats derived once from `HduParams` for the integrator's hot path."""
 
     __slots__ = (
-        "ps", "p0", "area", "stroke", "vg1", "vg2", "beta", "p_cav", "p_air", "omega",
+        "ps", "p0", "area", "stroke", "vg1", "vg2", "beta", "beta_refill", "p_cav", "p_air",
+        "omega",
         "zeta", "k_axv", "k_d", "dp_lam", "c_n", "c_ip", "c_ep", "p_relief", "k_relief", "xv_max",
         "u_max", "f_c", "f_s", "v_s", "b_p", "v_smooth", "k_stop", "c_stop", "params",
     )
@@ -65,6 +66,9 @@ class PlantConstants:
         self.vg2 = p.dead_volume_2
         self.beta = p.bulk_modulus
         self.p_cav = p.cavitation_pressure
+        self.beta_refill = hy.effective_bulk_modulus(
+            p.cavitation_pressure + 0.1 * p.air_release_pressure, p.bulk_modulus,
+            p.cavitation_pressure, p.air_release_pressure)
         self.p_air = p.air_release_pressure
         self.omega = p.valve_omega
         self.zeta = p.valve_damping
@@ -114,7 +118,7 @@ def derivatives(
     b1 = hy.effective_bulk_modulus(p_1, c.beta, c.p_cav, c.p_air)
     b2 = hy.effective_bulk_modulus(p_2, c.beta, c.p_cav, c.p_air)
     dp1, dp2 = hy.chamber_pressure_rates(p_1, p_2, q1, q2, v, v1, v2, b1, b2, c.area,
-                                         c.c_ip, c.c_ep)
+                                         c.c_ip, c.c_ep, c.beta_refill)
     return v_v, a_v, dp1, dp2
 
 

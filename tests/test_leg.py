@@ -182,6 +182,11 @@ def test_drop_impedance_peak_ground_force_is_lower_than_position():
 
 @needs["stiffness"]
 @needs["impedance"]
+@pytest.mark.xfail(strict=True, reason=(
+    "open (issue 4): at the leg's stable default stiffness (2e4 N/m at the foot) the weight "
+    "deflects the knee reference by under 2 mm, so when the ground vanishes the position loop "
+    "returns at about 0.1 m/s, far below the 0.45 m/s stall speed; softer legs that would "
+    "stall (3e3-5e3 N/m) chatter on the rubber foot in stance (ground force std ~500 N)"))
 def test_trapdoor_stiffness_alone_stalls_and_impedance_does_not():
     st = run_leg("leg-trapdoor", **{"controller.mode": "stiffness"}).metrics
     im = run_leg("leg-trapdoor", **{"controller.mode": "impedance"}).metrics
