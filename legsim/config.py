@@ -383,7 +383,7 @@ def list_scenarios() -> list[tuple[str, str]]:
 
 # The leg's keys (hip.*, knee.*, leg.*) live with the leg; registering them here,
 # after the schema is complete, makes every entry point see them.
-from legsim import leg_config as _leg_config  # noqa: E402,F401
 # Keys and modes of the paper's controllers (config.register / extend_choices);
 # imported last because that module uses the names above.
 import controllers.settings  # noqa: E402, F401
+from legsim import leg_config as _leg_config  # noqa: E402,F401
