@@ -179,9 +179,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out}: exists and is not a directory")
     bar = None if args.quiet else ProgressBar(cfg.name)
-    if not args.quiet:
-        print(f"{cfg.name}: simulating {cfg['sim.duration']:g} s into {out}/", flush=True)
-    outcome = run(cfg, out, rrd=not args.no_rrd, progress=bar)
+
+    def started() -> None:
+        if not args.quiet:
+            print(f"{cfg.name}: simulating {cfg['sim.duration']:g} s into {out}/", flush=True)
+
+    outcome = run(cfg, out, rrd=not args.no_rrd, progress=bar, on_start=started)
     m = outcome.metrics
     if outcome.result.status != "completed":
         print(f"legsim: {outcome.result.message}; outputs up to then in {out}", file=sys.stderr)

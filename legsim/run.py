@@ -49,6 +49,7 @@ def run(
     out_dir: Path | None,
     rrd: bool = True,
     progress: Callable[[float], None] | None = None,
+    on_start: Callable[[], None] | None = None,
 ) -> Outcome:
     """Simulate ``cfg`` and write its outputs into ``out_dir``.
 
@@ -60,6 +61,8 @@ def run(
     """
     wall0 = time.perf_counter()
     rig = build_rig(cfg)
+    if on_start is not None:
+        on_start()  # the rig is built (compiled code loaded): the loop starts now
     result = simulate(rig, cfg["sim.duration"], cfg["sim.timestep"], cfg["sim.control_rate"],
                       progress=progress)
     result.events.extend(rig.events(result.signals))

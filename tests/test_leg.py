@@ -17,9 +17,6 @@ import pytest  # noqa: E402
 
 import controllers.leg as legctl  # noqa: E402
 from controllers import registry  # noqa: E402
-from controllers.base import Controller  # noqa: E402
-from controllers.position import position_command  # noqa: E402
-from legsim import config  # noqa: E402
 from legsim import leg_kinematics as lk  # noqa: E402
 from legsim.cli import main  # noqa: E402
 from legsim.config import load_scenario, resolve  # noqa: E402
@@ -208,63 +205,6 @@ def test_trapdoor_clamps_the_carriage_and_unloads_the_leg():
     assert any(e["kind"] == "trapdoor" for e in out.metrics["events"])
 
 
-# --- a throwaway stiffness law exercises the compliant path now --------------------------
-
-
-class _TestStiffness(Controller):
-    def __init__(self, settings, model):
-        self.k = settings["stiffness"]
-        self.pc = registry.position_config(settings, model)
-
-    def update(self, x_r, x_p, v_p, F):
-        self.x_D = x_r - F / self.k
-        return position_command(self.pc, self.x_D, x_p)
-
-
-@pytest.fixture
-def test_stiffness(monkeypatch):
-    monkeypatch.setitem(registry._FACTORIES, "test-stiffness",
-                        lambda s, p, dt: _TestStiffness(s, p))
-    key = config.SCHEMA["controller.mode"]
-    monkeypatch.setitem(config.SCHEMA, "controller.mode",
-                        type(key)(**{**key.__dict__, "choices": (*key.choices, "test-stiffness")}))
-    monkeypatch.setattr(legctl, "SPRING_MODES", (*legctl.SPRING_MODES, "test-stiffness"))
-    return "test-stiffness"
-
-
-def test_compliant_stance_has_the_foot_stiffness_and_carries_the_weight(test_stiffness):
-    """A long 200 N push sinks the carriage by 200 N (1/K_z + 1/k_rubber) on average."""
-    w = supported_weight()
-    out = run_leg("leg-stance", **{"controller.mode": test_stiffness})
-    assert out.metrics["steady_ground_force_N"] == pytest.approx(w, rel=0.02)
-    out = run_leg("leg-stance", **{"controller.mode": test_stiffness, "sim.duration": 1.6,
-                                   "leg.pulse_time": 0.3, "leg.pulse_duration": 1.3,
-                                   "leg.pulse_count": 1})
-    s = out.result.signals
-    t, z = s["t"], s["carriage_z"]
-    before = np.mean(z[(t > 0.1) & (t < 0.3)])
-    during = np.mean(z[(t >= 0.6) & (t < 1.6)])  # about four periods of the 4 Hz bounce
-    k_z = 2e4
-    k_rubber = 2.08e5  # models/hydraulic_leg/README.md, foot contact
-    want = 200.0 * (1 / k_z + 1 / k_rubber)
-    print(f"sink under 200 N: {(before - during) * 1e3:.2f} mm, expected {want * 1e3:.2f} mm "
-          f"(K_z = {k_z:g} N/m in series with the rubber)")
-    # The throwaway law has no load feedforward, so the position loop's own finite
-    # (leakage-limited) stiffness sits in series with K_D (paper eq. 2): softer, not stiffer.
-    assert want <= before - during <= 1.3 * want
-    # it stands at the reference posture under the weight (preload), less the rubber's
-    # 1.5 mm and the position loop's series compliance
-    assert before == pytest.approx(out.metrics["standing_height_m"], abs=5e-3)
-
-
-def test_compliant_drop_lowers_the_peak_ground_force(test_stiffness):
-    pos = run_leg("leg-drop").metrics
-    st = run_leg("leg-drop", **{"controller.mode": test_stiffness}).metrics
-    print(f"peak ground force: position {pos['peak_ground_force_N']:.0f} N, test stiffness "
-          f"law {st['peak_ground_force_N']:.0f} N")
-    assert st["peak_ground_force_N"] < pos["peak_ground_force_N"]
-
-
 # --- energy ------------------------------------------------------------------------------
 
 
@@ -313,7 +253,7 @@ def test_energy_does_not_grow_with_valves_closed_and_no_friction():
     e = np.array(energy)
     s = r.signals
     assert min(s["hip.p_1"].min(), s["knee.p_2"].min()) > 1e6  # constant-beta range
-    swing = np.ptp(s["knee.F"])
+    swing = np.ptp(s["knee.p_L"]) * rig.params["knee"].piston_area  # oil force on the rod
     growth = float(np.max(e - e[0]))
     print(f"energy: start {e[0]:.4f} J, max growth {growth:.2e} J, end change "
           f"{e[-1] - e[0]:.2e} J; knee force swing {swing:.0f} N")
@@ -324,9 +264,8 @@ def test_energy_does_not_grow_with_valves_closed_and_no_friction():
 # --- faces -----------------------------------------------------------------------------
 
 
-@pytest.mark.skipif("impedance" in registry.modes(), reason="impedance is registered")
-def test_unregistered_mode_is_a_one_line_error(tmp_path, capsys):
-    code = main(["run", "leg-drop", "--set", "controller.mode=impedance", "--out",
+def test_unknown_mode_is_a_one_line_error(tmp_path, capsys):
+    code = main(["run", "leg-drop", "--set", "controller.mode=impedence", "--out",
                  str(tmp_path / "x"), "--quiet"])
     err = capsys.readouterr().err
     assert code == 2
