@@ -38,7 +38,7 @@ import numpy as np
 from controllers.leg import FootImpedance, LegController
 from legsim import leg_kinematics as lk
 from legsim.config import Config, ConfigError
-from legsim.coupling import Coupling, bind_cylinder, element_id, load_physics
+from legsim.coupling import Coupling, ModelError, bind_cylinder, element_id, load_physics
 from legsim.leg_metrics import CONTACT_FORCE_N, leg_events, leg_metrics
 from legsim.leg_model import geometry_from_model, scene_path
 from legsim.loop import Event, Rig, SimulationDiverged, check_finite
@@ -96,6 +96,15 @@ class LegRig(Rig):
         self.foot_geom = element_id(m, mujoco.mjtObj.mjOBJ_GEOM, "foot")
         self.dofs = [int(m.jnt_dofadr[element_id(m, jnt, j)])
                      for j in ("hip_joint", "knee_joint")]
+        # moment arm dL/dq of each cylinder about its joint: its entry of MuJoCo's
+        # sparse tendon Jacobian (model-level sparsity, resolved once)
+        self._arm_index = []
+        for c, dof in zip(cyl, self.dofs, strict=True):
+            a, n = int(m.ten_J_rowadr[c.tendon]), int(m.ten_J_rownnz[c.tendon])
+            hits = [a + i for i in range(n) if int(m.ten_J_colind[a + i]) == dof]
+            if len(hits) != 1:
+                raise ModelError(f"tendon of {c.hdu.name} does not span its joint")
+            self._arm_index.append(hits[0])
         self._jacp = np.zeros((3, m.nv))
         self._wrench = np.zeros(6)
         home = m.key_qpos[element_id(m, mujoco.mjtObj.mjOBJ_KEY, "home")]
@@ -254,7 +263,7 @@ class LegRig(Rig):
             fz += sign * float(f[2])
         return fx, fz
 
-    def cylinder_loads(self, q_hip: float, q_knee: float) -> tuple[float, float]:
+    def cylinder_loads(self) -> tuple[float, float]:
         """Load on each cylinder [N], positive pressing (the force it must push to hold).
 
         ``F_j = (G_j - J_j^T f) / r_j``: the joint's gravity and velocity bias
@@ -272,9 +281,10 @@ class LegRig(Rig):
         jac = self._jacp
         mujoco.mj_jacSite(m, d, jac, None, self.foot_site)
         out = []
-        for dof, name, q in ((self.dofs[0], "hip", q_hip), (self.dofs[1], "knee", q_knee)):
-            r = lk.moment_arm(self.geom, name, q)
-            out.append((float(d.qfrc_bias[dof]) - jac[0, dof] * fx - jac[2, dof] * fz) / r)
+        ten_j, bias = d.ten_J, d.qfrc_bias
+        for dof, k in zip(self.dofs, self._arm_index, strict=True):
+            r = float(ten_j[k])  # = leg_kinematics.moment_arm at this pose (tested)
+            out.append((float(bias[dof]) - jac[0, dof] * fx - jac[2, dof] * fz) / r)
         return out[0], out[1]
 
     def sample(self, k: int, t: float) -> tuple[float, ...]:
@@ -284,7 +294,7 @@ class LegRig(Rig):
         xh, vh = c.piston(ch)
         xk, vk = c.piston(ck)
         qp = d.qpos
-        fh, fk = self.cylinder_loads(float(qp[self.qadr[1]]), float(qp[self.qadr[2]]))
+        fh, fk = self.cylinder_loads()
         if 0.0 <= self.trapdoor_time <= t and not self.trapdoor_open:
             self._open_trapdoor()
         load = float(self.pulse[k])

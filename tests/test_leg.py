@@ -289,3 +289,13 @@ def test_stall_threshold_of_the_leg_hdus_is_the_bench_rule():
     for p in rig.params.values():
         assert p.stroke == 0.08
         assert stall_speed(p) == pytest.approx(0.3 * p.no_load_speed)
+
+
+def test_cylinder_loads_at_rest_are_the_holding_forces():
+    """Standing at rest: the load each cylinder sees is the force that holds the pose."""
+    rig = LegRig(resolve({"sim.model": "leg"}))
+    mujoco.mj_forward(rig.model, rig.data)
+    fh, fk = rig.cylinder_loads()
+    assert fh == pytest.approx(rig.f_hold[0], rel=0.02, abs=2.0)
+    assert fk == pytest.approx(rig.f_hold[1], rel=0.02)
+    assert fk > 1000.0  # the knee carries the body (1.77 kN at home)
