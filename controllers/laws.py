@@ -22,7 +22,6 @@ import math
 from abc import ABC, abstractmethod
 
 import numpy as np
-from scipy import signal
 
 
 class LowPass:
@@ -123,6 +122,8 @@ class TraditionalImpedanceLaw(DisplacementLaw):
             self._ad = self._bd = None
             self.z = np.zeros(0)
         else:
+            from scipy import signal  # slow to import; only this law needs it
+
             n = len(a)
             ad, bd, *_ = signal.cont2discrete((np.array(a), np.array(b), np.eye(1, n),
                                                np.zeros((1, 1))), dt, method="zoh")

@@ -13,7 +13,6 @@ leaves ``C x' + K x = F``, ``m = C = 0`` the spring ``x = F / K``.
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
 
 def msd_response(t: np.ndarray, force: np.ndarray, mass: float, damping: float,
@@ -41,6 +40,8 @@ def msd_response(t: np.ndarray, force: np.ndarray, mass: float, damping: float,
         c, z0 = [[1.0, 0.0]], [x0, 0.0]
     else:
         a, b, c, z0 = [[-stiffness / damping]], [[1.0 / damping]], [[1.0]], [x0]
+    from scipy import signal  # slow to import: only when a metric needs it
+
     sys = signal.StateSpace(np.array(a), np.array(b), np.array(c), np.zeros((1, 1)))
     _, x, _ = signal.lsim(sys, force, t - t[0], X0=np.array(z0), interp=True)
     return np.asarray(x, dtype=float)
