@@ -41,6 +41,7 @@ from legsim.config import Config, ConfigError
 from legsim.coupling import Coupling, ModelError, bind_cylinder, element_id, load_physics
 from legsim.leg_metrics import CONTACT_FORCE_N, leg_events, leg_metrics
 from legsim.leg_model import geometry_from_model, scene_path
+from legsim.loads import LoadProfile
 from legsim.loop import Event, Rig, SimulationDiverged, check_finite
 from legsim.plant import HduActuator, equilibrium_state
 
@@ -148,8 +149,13 @@ class LegRig(Rig):
         self.hold_carriage = s["hold_carriage"]
         self.trapdoor_open = False
         n = round(cfg["sim.duration"] * self.rate) + 1
-        self.pulse = pulse_train(np.arange(n) * period, s["pulse_force"], s["pulse_time"],
+        t_grid = np.arange(n) * period
+        self.pulse = pulse_train(t_grid, s["pulse_force"], s["pulse_time"],
                                  s["pulse_duration"], s["pulse_period"], s["pulse_count"])
+        if s["random_force"] != 0.0:
+            self.pulse = self.pulse + LoadProfile(
+                kind="random", amplitude=s["random_force"], bandwidth=s["random_bandwidth"],
+                time=s["pulse_time"], seed=cfg["sim.seed"]).sample(t_grid)
         self._start()
         self.p_lo = {k: p.cavitation_pressure for k, p in self.params.items()}
         self.p_hi = {k: 4.0 * p.supply_pressure for k, p in self.params.items()}

@@ -1,4 +1,4 @@
-"""Soak: 60 s of the bench holding position under random disturbances."""
+"""Soak: 60 s of leg stance under random vertical disturbances on the carriage."""
 
 import os
 
@@ -17,10 +17,11 @@ def rss_bytes():
 
 @pytest.mark.slow
 @pytest.mark.skipif(not os.path.exists("/proc/self/statm"), reason="needs /proc")
-def test_sixty_seconds_of_random_load_no_drift_and_flat_memory():
-    cfg = load_scenario("bench-position-hold", {
-        "sim.duration": 60.0, "load.kind": "random", "load.amplitude": 1000.0,
-        "load.offset": 0.0, "load.bandwidth": 10.0, "sim.seed": 3})
+def test_sixty_seconds_of_stance_under_random_load_no_drift_and_flat_memory():
+    cfg = load_scenario("leg-stance", {
+        "sim.duration": 60.0, "controller.mode": "impedance", "leg.pulse_count": 0,
+        "leg.pulse_time": 1.0, "leg.random_force": 150.0, "leg.random_bandwidth": 5.0,
+        "sim.seed": 3})
     rig = build_rig(cfg)
     samples = []
 
@@ -34,14 +35,23 @@ def test_sixty_seconds_of_random_load_no_drift_and_flat_memory():
     t = s["t"]
     early = (t > 5) & (t < 15)
     late = t > 50
-    dev = s["x_p"] - s["x_r"]
-    mean_p = 0.5 * (s["p_1"] + s["p_2"])
-    print(f"deviation rms early {np.std(dev[early]):.3e} late {np.std(dev[late]):.3e} m; "
-          f"mean chamber pressure {mean_p[early].mean():.4e} -> {mean_p[late].mean():.4e} Pa")
-    # no drift: the steady state at the end is the steady state after the start
-    assert abs(dev[late].mean() - dev[early].mean()) < 0.2 * np.std(dev[early]) + 1e-7
-    assert mean_p[late].mean() == pytest.approx(mean_p[early].mean(), rel=0.01)
-    assert np.std(dev[late]) == pytest.approx(np.std(dev[early]), rel=0.3)
+    z = s["carriage_z"]
+    print(f"carriage height early {z[early].mean():.5f} +- {np.std(z[early]):.2e} m, late "
+          f"{z[late].mean():.5f} +- {np.std(z[late]):.2e} m; ground force mean early "
+          f"{s['foot_force_z'][early].mean():.1f} N, late {s['foot_force_z'][late].mean():.1f} N")
+    # the disturbance really moves the leg
+    assert np.std(z[early]) > 1e-4
+    # no drift: the mean height and its spread at the end are those after the start
+    assert abs(z[late].mean() - z[early].mean()) < 0.2 * np.std(z[early]) + 2e-4
+    assert np.std(z[late]) == pytest.approx(np.std(z[early]), rel=0.3)
+    # still carrying the same weight on average, no stall, pressures physical
+    assert s["foot_force_z"][late].mean() == pytest.approx(s["foot_force_z"][early].mean(),
+                                                           rel=0.05)
+    assert rig.metrics(s)["stall_events"] == 0
+    for h in ("hip", "knee"):
+        for c in ("p_1", "p_2"):
+            assert s[f"{h}.{c}"].min() >= rig.params[h].cavitation_pressure
+            assert s[f"{h}.{c}"].max() <= rig.params[h].relief_pressure * 1.1
     # memory flat: the buffers are allocated up front, nothing grows per step
     rss = [b for f, b in samples if f >= 0.1]
     growth = max(rss) - min(rss)
