@@ -54,8 +54,12 @@ class BenchRow:
         real_time_factor: Simulated over wall time of the closed loop [-].
         run_wall_s: A whole in-process run with files and recording [s].
         recording_write_s: Writing ``recording.rrd`` in that run [s].
-        recording_share: ``recording_write_s / run_wall_s`` [-].
+        recording_share: ``recording_write_s / run_wall_s`` [-]: of the in-process
+            run (rig build, loop, metrics, files), so Rerun's fixed cost per file
+            weighs heavily on short runs.
         process_wall_s: ``legsim run`` in a fresh process [s], or None.
+        recording_share_of_process: ``recording_write_s / process_wall_s`` [-]: of
+            the wall time a user waits for ``legsim run``, or None.
     """
 
     scenario: str
@@ -70,6 +74,7 @@ class BenchRow:
     recording_write_s: float
     recording_share: float
     process_wall_s: float | None
+    recording_share_of_process: float | None = None
 
 
 def leg_rig_available() -> bool:
@@ -148,12 +153,13 @@ def measure(name: str, repeat: int = 3, process: bool = True) -> BenchRow:
         metrics = run(cfg, Path(tmp) / "run").metrics
     rec, total = metrics["recording_write_time_s"], metrics["total_wall_time_s"]
     sim_time = steps * cfg["sim.timestep"]
+    proc = _process_wall(name) if process else None
     return BenchRow(
         scenario=name, model=cfg["sim.model"], steps=steps, sim_time_s=sim_time,
         closed_us_per_step=c_us, bare_us_per_step=b_us, ratio=c_us / b_us,
         real_time_factor=sim_time / (c_us * 1e-6 * steps), run_wall_s=total,
         recording_write_s=rec, recording_share=rec / total,
-        process_wall_s=_process_wall(name) if process else None,
+        process_wall_s=proc, recording_share_of_process=None if proc is None else rec / proc,
     )
 
 
@@ -181,15 +187,17 @@ def run_bench(names: list[str] | None = None, repeat: int = 3,
 def format_table(result: dict[str, Any]) -> str:
     """The result as a plain-text table, skipped scenarios and notes below it."""
     head = (f"{'scenario':<24} {'closed us/step':>14} {'bare us/step':>12} {'ratio':>6} "
-            f"{'RTF':>6} {'rrd share':>9} {'run s':>6} {'process s':>9}")
+            f"{'RTF':>6} {'rrd/run':>8} {'run s':>6} {'process s':>9} {'rrd/process':>11}")
     lines = [head, "-" * len(head)]
     for r in result["scenarios"]:
         proc = "-" if r["process_wall_s"] is None else f"{r['process_wall_s']:.2f}"
+        share = r.get("recording_share_of_process")
+        share = "-" if share is None else f"{100 * share:.1f}%"
         lines.append(
             f"{r['scenario']:<24} {r['closed_us_per_step']:>14.2f} "
             f"{r['bare_us_per_step']:>12.2f} {r['ratio']:>6.2f} "
-            f"{r['real_time_factor']:>6.2f} {100 * r['recording_share']:>8.1f}% "
-            f"{r['run_wall_s']:>6.2f} {proc:>9}")
+            f"{r['real_time_factor']:>6.2f} {100 * r['recording_share']:>7.1f}% "
+            f"{r['run_wall_s']:>6.2f} {proc:>9} {share:>11}")
     for s in result["skipped"]:
         lines.append(f"skipped {s['scenario']}: {s['reason']}")
     la = result["machine"].get("load_average")

@@ -62,6 +62,11 @@ reaction exceeds `CONTACT_FORCE_N`); joint angles [rad] (with ``carriage_z``
 the whole configuration, for the 3D replay); external force on the carriage
 [N] (positive down); then the per-HDU signals of `HDU_FIELDS`."""
 
+_BAD_STATE_WARNINGS = tuple(int(w) for w in (
+    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS))
+"""MuJoCo warnings that mean the state is no longer physical."""
+
 _H0 = 9
 _K0 = _H0 + len(HDU_FIELDS)
 
@@ -107,6 +112,7 @@ class LegRig(Rig):
                 raise ModelError(f"tendon of {c.hdu.name} does not span its joint")
             self._arm_index.append(hits[0])
         self._jacp = np.zeros((3, m.nv))
+        self._checks = 0
         self._wrench = np.zeros(6)
         home = m.key_qpos[element_id(m, mujoco.mjtObj.mjOBJ_KEY, "home")]
         self.home_height = float(home[self.qadr[0]])
@@ -328,23 +334,28 @@ class LegRig(Rig):
         )
 
     def check(self, t: float, row: tuple[float, ...]) -> None:
-        """See `Rig.check`: finite signals, pressures within physical bounds, no MuJoCo warning."""
+        """See `Rig.check`: finite signals, pressures within physical bounds, no MuJoCo warning.
+
+        The MuJoCo warning counters are read every 8th sample (8 ms at 1 kHz):
+        reading them costs as much as the rest of the check.
+        """
+        total = sum(row)
+        if total != total or total in (math.inf, -math.inf):  # a NaN or inf anywhere
+            check_finite(t, self.signal_names, row)
         for name, i0 in (("hip", _H0), ("knee", _K0)):
             lo, hi = self.p_lo[name], self.p_hi[name]
-            for f, off in (("p_1", 5), ("p_2", 6)):
-                p = row[i0 + off]
-                if not lo <= p <= hi:
-                    raise SimulationDiverged(t, f"{name}.{f}", p)
-            for off in (0, 1, 4, 10):
-                if not math.isfinite(row[i0 + off]):
-                    check_finite(t, self.signal_names, row)
-        if not math.isfinite(row[1]) or not math.isfinite(row[4]):
-            check_finite(t, self.signal_names, row)
-        warn = self.data.warning
-        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
-                  mujoco.mjtWarning.mjWARN_BADQPOS):
-            if warn[w].number:
-                raise SimulationDiverged(t, f"MuJoCo {w.name}", float(warn[w].number))
+            p1, p2 = row[i0 + 5], row[i0 + 6]
+            if not lo <= p1 <= hi:
+                raise SimulationDiverged(t, f"{name}.p_1", p1)
+            if not lo <= p2 <= hi:
+                raise SimulationDiverged(t, f"{name}.p_2", p2)
+        self._checks += 1
+        if self._checks % 8 == 0:
+            warn = self.data.warning
+            for w in _BAD_STATE_WARNINGS:
+                n = warn[w].number
+                if n:
+                    raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))
 
     # --- after the run ---------------------------------------------------------------
 

@@ -7,7 +7,7 @@ from legsim.cli import main
 
 FIELDS = ("scenario", "model", "steps", "sim_time_s", "closed_us_per_step", "bare_us_per_step",
           "ratio", "real_time_factor", "run_wall_s", "recording_write_s", "recording_share",
-          "process_wall_s")
+          "process_wall_s", "recording_share_of_process")
 
 
 def test_bench_json_structure(tmp_path, capsys):

@@ -148,3 +148,12 @@ def test_out_of_range_message_names_key_value_range_and_unit(capsys):
     assert err.endswith("sim.duration = -1 s: must be in (0, 3600] s")
 
 
+
+
+def test_leg_with_a_too_large_timestep_ends_as_divergence(tmp_path, capsys):
+    out = tmp_path / "leg"
+    code = main(["run", "leg-drop", "--set", "sim.timestep=5e-3", "--set",
+                 "sim.control_rate=200", "--out", str(out), "--no-rrd"])
+    err = capsys.readouterr().err
+    assert code == 3 and "simulation diverged at t = " in err
+    assert json.loads((out / "metrics.json").read_text())["status"] == "diverged"
