@@ -263,16 +263,19 @@ class LegRig(Rig):
         """
         m, d = self.model, self.data
         fx = fz = 0.0
+        w = self._wrench
+        foot = self.foot_geom
         for i in range(d.ncon):
             con = d.contact[i]
-            if con.geom1 != self.foot_geom and con.geom2 != self.foot_geom:
+            g1, g2 = con.geom1, con.geom2
+            if g1 != foot and g2 != foot:
                 continue
-            mujoco.mj_contactForce(m, d, i, self._wrench)
-            frame = con.frame.reshape(3, 3)
-            f = frame.T @ self._wrench[:3]  # force on geom2 from geom1, world frame
-            sign = 1.0 if con.geom2 == self.foot_geom else -1.0
-            fx += sign * float(f[0])
-            fz += sign * float(f[2])
+            mujoco.mj_contactForce(m, d, i, w)
+            fn, f1, f2 = w[0], w[1], w[2]
+            fr = con.frame.tolist()  # rows: normal, tangent 1, tangent 2 (world)
+            sign = 1.0 if g2 == foot else -1.0  # the force acts on geom2 from geom1
+            fx += sign * float(fn * fr[0] + f1 * fr[3] + f2 * fr[6])
+            fz += sign * float(fn * fr[2] + f1 * fr[5] + f2 * fr[8])
         return fx, fz
 
     def cylinder_loads(self) -> tuple[float, float]:
@@ -289,15 +292,17 @@ class LegRig(Rig):
         resonates inside the position loop's bandwidth).
         """
         m, d = self.model, self.data
-        fx, fz = self.foot_force()
-        jac = self._jacp
-        mujoco.mj_jacSite(m, d, jac, None, self.foot_site)
-        out = []
+        fx, fz = self.foot_force() if d.ncon else (0.0, 0.0)
         ten_j, bias = d.ten_J, d.qfrc_bias
-        for dof, k in zip(self.dofs, self._arm_index, strict=True):
-            r = float(ten_j[k])  # = leg_kinematics.moment_arm at this pose (tested)
-            out.append((float(bias[dof]) - jac[0, dof] * fx - jac[2, dof] * fz) / r)
-        return out[0], out[1]
+        (dh, dk), (kh, kk) = self.dofs, self._arm_index
+        # moment arms: the entries of MuJoCo's tendon Jacobian (= leg_kinematics.moment_arm)
+        fh, fk = float(bias[dh]) / float(ten_j[kh]), float(bias[dk]) / float(ten_j[kk])
+        if fx or fz:
+            jac = self._jacp
+            mujoco.mj_jacSite(m, d, jac, None, self.foot_site)
+            fh -= (jac[0, dh] * fx + jac[2, dh] * fz) / float(ten_j[kh])
+            fk -= (jac[0, dk] * fx + jac[2, dk] * fz) / float(ten_j[kk])
+        return fh, fk
 
     def sample(self, k: int, t: float) -> tuple[float, ...]:
         """See `Rig.sample`."""
