@@ -54,6 +54,9 @@ def element_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
             mujoco.mjtObj.mjOBJ_BODY: model.nbody,
             mujoco.mjtObj.mjOBJ_JOINT: model.njnt,
             mujoco.mjtObj.mjOBJ_GEOM: model.ngeom,
+            mujoco.mjtObj.mjOBJ_NUMERIC: model.nnumeric,
+            mujoco.mjtObj.mjOBJ_EQUALITY: model.neq,
+            mujoco.mjtObj.mjOBJ_KEY: model.nkey,
         }.get(kind, 0)
         names = [mujoco.mj_id2name(model, kind, j) for j in range(count)]
         raise ModelError(f"no {kind.name[6:].lower()} named {name!r}; the model has: "
@@ -64,6 +67,8 @@ def element_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
 def custom_numeric(model: mujoco.MjModel, name: str) -> float:
     """A scalar ``<custom><numeric>`` of the model."""
     i = element_id(model, mujoco.mjtObj.mjOBJ_NUMERIC, name)
+    if model.numeric_size[i] != 1:
+        raise ModelError(f"custom numeric {name!r} must hold one value")
     return float(model.numeric_data[model.numeric_adr[i]])
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from legsim.coupling import custom_numeric, element_id
 from legsim.leg_kinematics import LegGeometry
 
 LEG_MODEL_DIR = Path(__file__).resolve().parent.parent / "models" / "hydraulic_leg"
@@ -25,33 +26,9 @@ def model_path() -> Path:
     return LEG_MODEL_DIR / "hydraulic_leg.xml"
 
 
-def _id(model: mujoco.MjModel, objtype: mujoco.mjtObj, name: str) -> int:
-    """Resolves a name, listing the valid names of that kind if it is missing."""
-    index = mujoco.mj_name2id(model, objtype, name)
-    if index < 0:
-        count = {
-            mujoco.mjtObj.mjOBJ_BODY: model.nbody,
-            mujoco.mjtObj.mjOBJ_JOINT: model.njnt,
-            mujoco.mjtObj.mjOBJ_SITE: model.nsite,
-            mujoco.mjtObj.mjOBJ_GEOM: model.ngeom,
-            mujoco.mjtObj.mjOBJ_NUMERIC: model.nnumeric,
-        }[objtype]
-        names = [mujoco.mj_id2name(model, objtype, i) for i in range(count)]
-        raise KeyError(f"no {objtype.name} named {name!r}; valid names: {names}")
-    return index
-
-
-def _numeric(model: mujoco.MjModel, name: str) -> float:
-    index = _id(model, mujoco.mjtObj.mjOBJ_NUMERIC, name)
-    start = model.numeric_adr[index]
-    if model.numeric_size[index] != 1:
-        raise ValueError(f"custom numeric {name!r} must hold one value")
-    return float(model.numeric_data[start])
-
-
 def _body_offset(model: mujoco.MjModel, body: str) -> np.ndarray:
     """Position of a body in its parent's frame; rejects rotated bodies."""
-    index = _id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+    index = element_id(model, mujoco.mjtObj.mjOBJ_BODY, body)
     if not np.allclose(model.body_quat[index], [1.0, 0.0, 0.0, 0.0], atol=_TOL):
         raise ValueError(f"body {body!r} must not be rotated in its parent (planar leg)")
     return model.body_pos[index].copy()
@@ -59,7 +36,7 @@ def _body_offset(model: mujoco.MjModel, body: str) -> np.ndarray:
 
 def _hinge(model: mujoco.MjModel, joint: str) -> tuple[int, tuple[float, float]]:
     """Axis sign and range of a hinge at its body's origin about +-y."""
-    index = _id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
+    index = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, joint)
     if model.jnt_type[index] != mujoco.mjtJoint.mjJNT_HINGE:
         raise ValueError(f"joint {joint!r} must be a hinge")
     axis = model.jnt_axis[index]
@@ -91,14 +68,14 @@ def geometry_from_model(model: mujoco.MjModel) -> LegGeometry:
         The leg geometry, lengths [m], angles [rad].
 
     Raises:
-        KeyError: If a name is missing (the message lists the valid names).
+        ModelError: If a name is missing (the message lists the valid names).
         ValueError: If the model is not a planar x-z leg of the expected form.
     """
     hip_in_carriage = _body_offset(model, "thigh")
     knee_in_thigh = _body_offset(model, "shank")
 
     def site(name: str, body: str) -> np.ndarray:
-        index = _id(model, mujoco.mjtObj.mjOBJ_SITE, name)
+        index = element_id(model, mujoco.mjtObj.mjOBJ_SITE, name)
         owner = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, model.site_bodyid[index])
         if owner != body:
             raise ValueError(f"site {name!r} must be on body {body!r}, not {owner!r}")
@@ -117,7 +94,7 @@ def geometry_from_model(model: mujoco.MjModel) -> LegGeometry:
         if abs(base_y - rod_y) > _TOL:
             raise ValueError(f"{name} cylinder pins must share a y coordinate")
 
-    foot_geom = _id(model, mujoco.mjtObj.mjOBJ_GEOM, "foot")
+    foot_geom = element_id(model, mujoco.mjtObj.mjOBJ_GEOM, "foot")
     if model.geom_type[foot_geom] != mujoco.mjtGeom.mjGEOM_SPHERE:
         raise ValueError("geom 'foot' must be a sphere")
     if np.any(np.abs(model.geom_pos[foot_geom] - foot) > _TOL):
@@ -137,10 +114,10 @@ def geometry_from_model(model: mujoco.MjModel) -> LegGeometry:
         hip_cyl_rod_in_thigh=xz(hip_rod),
         knee_cyl_base_in_thigh=xz(knee_base),
         knee_cyl_rod_in_shank=xz(knee_rod),
-        hip_retracted_length=_numeric(model, "hip_cylinder_retracted_length"),
-        hip_stroke=_numeric(model, "hip_cylinder_stroke"),
-        knee_retracted_length=_numeric(model, "knee_cylinder_retracted_length"),
-        knee_stroke=_numeric(model, "knee_cylinder_stroke"),
+        hip_retracted_length=custom_numeric(model, "hip_cylinder_retracted_length"),
+        hip_stroke=custom_numeric(model, "hip_cylinder_stroke"),
+        knee_retracted_length=custom_numeric(model, "knee_cylinder_retracted_length"),
+        knee_stroke=custom_numeric(model, "knee_cylinder_stroke"),
         hip_range=hip_range,
         knee_range=knee_range,
         hip_axis_sign=hip_sign,
