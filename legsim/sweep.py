@@ -382,6 +382,8 @@ def plot_summary(rows: Sequence[dict[str, Any]], params: Sequence[str], path: Pa
     groups: dict[tuple, list[dict[str, Any]]] = {}
     for r in rows:
         groups.setdefault(tuple(r.get(k) for k in others), []).append(r)
+    from legsim.config import SCHEMA
+
     fig, ax = plt.subplots(figsize=(7, 4.5))
     failed = sum(1 for r in rows if r.get("status") != "completed")
     for g, members in groups.items():
@@ -393,12 +395,16 @@ def plot_summary(rows: Sequence[dict[str, Any]], params: Sequence[str], path: Pa
             x = r.get(x_key)
             pts.append((x if numeric_x else xs.index(x), y))
         pts.sort(key=lambda p: p[0])
-        label = ", ".join(f"{k} = {_fmt(v)}" for k, v in zip(others, g, strict=True)) or None
+        label = ", ".join(
+            f"{k} = {_fmt(v)}" + (f" {SCHEMA[k].unit}" if k in SCHEMA and SCHEMA[k].unit
+                                  not in ("", "-") else "")
+            for k, v in zip(others, g, strict=True)) or None
         ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=label)
     if not numeric_x:
         ax.set_xticks(range(len(xs)), [str(x) for x in xs])
-    ax.set_xlabel(x_key)
-    ax.set_ylabel(key)
+    unit = SCHEMA[x_key].unit if x_key in SCHEMA else ""
+    ax.set_xlabel(f"{x_key} [{unit}]" if unit not in ("", "-") else x_key)
+    ax.set_ylabel(key)  # metric names carry their unit (..._N_per_m, ..._s)
     ax.set_title(f"{key} against {x_key}" + (f"\n{failed} of {len(rows)} runs failed or "
                                                 "diverged (gaps)" if failed else ""), fontsize=10)
     if others:
