@@ -89,19 +89,20 @@ class BenchRig(Rig):
         cyl = [bind_cylinder(m, "tested_cylinder", self.tested)]
         self.ideal = cfg["load.source"] == "ideal"
         self.load_act = element_id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "load_cylinder")
+        # bound in both cases: read for its piston position; driven by the coupling
+        # only when the load side is an HDU
         lp = cfg.hdu_params("load_hdu")
         self.load = HduActuator("load", lp, equilibrium_state(lp, f0 / lp.piston_area))
+        self.load_cyl = bind_cylinder(m, "load_cylinder", self.load)
         if not self.ideal:
-            cyl.append(bind_cylinder(m, "load_cylinder", self.load))
+            cyl.append(self.load_cyl)
             self.force_ctrl = ForceController(ForceConfig(
                 kp=cfg["load.force_gain"], ki=cfg["load.force_integral_gain"],
                 kv=cfg["load.velocity_feedforward"],
                 velocity_gain=lp.piston_area / (lp.flow_gain * lp.valve_gain),
                 u_max=lp.command_max, dt=period))
-            self.force_ctrl.integral = 0.0
         self.coupling = Coupling(m, d, cyl)
         self.tested_cyl = cyl[0]
-        self.load_cyl = bind_cylinder(m, "load_cylinder", self.load)
         self.cell_adr = int(m.sensor_adr[element_id(m, mujoco.mjtObj.mjOBJ_SENSOR, "load_cell")])
         # start at rest at the initial reference, forces balanced
         mujoco.mj_resetDataKeyframe(m, d, element_id(m, mujoco.mjtObj.mjOBJ_KEY, "home"))
