@@ -13,7 +13,7 @@ from legsim.loop import Rig, RunResult, simulate
 from legsim.outputs import atomic_write_text, write_json, write_npz, write_run_dir
 from legsim.recording import write_recording
 
-EXIT_OK, EXIT_USAGE, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 2, 3, 130
+EXIT_OK, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 3, 130  # 2 (bad input) is the CLI's
 
 
 def build_rig(cfg: Config) -> Rig:
