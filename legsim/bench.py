@@ -159,7 +159,8 @@ class BenchRig(Rig):
                 prefix = "" if hdu is self.tested else "load."
                 raise SimulationDiverged(
                     t, f"{prefix}{name}", p,
-                    "the hydraulic step undershot the cavitation limit; reduce sim.timestep")
+                    "the hydraulic step undershot the cavitation limit: try a smaller "
+                    "sim.timestep; if that does not help, the control loop itself is unstable")
         x = row[2]
         if not self.x_lo <= x <= self.x_hi:
             raise SimulationDiverged(t, "x_p", x)

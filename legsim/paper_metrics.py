@@ -97,8 +97,8 @@ def paper_metrics(cfg: Config, s: dict[str, np.ndarray]) -> dict[str, Any]:
                 float(np.max(np.abs(err[after]))) / abs(d0) if d0 else math.inf)
     if t_rel is not None and t[-1] > t_rel:
         out["release_peak_velocity_m_per_s"] = float(np.max(np.abs(s["v_p"][t >= t_rel])))
-    if cfg["reference.kind"] != "step" and (t >= t_load).any():
-        start = t_rel if t_rel is not None else t_load
+    start = t_rel if t_rel is not None else t_load
+    if cfg["reference.kind"] != "step" and (t >= start).any():
         out["peak_velocity_m_per_s"] = float(np.max(np.abs(s["v_p"][t >= start])))
     obs = (t >= OBSERVER_SETTLE_S) & np.isfinite(s["p_L_hat"])
     if obs.sum() > 2:

@@ -23,6 +23,7 @@ below it; it counts if it lasted longer than the minimum duration.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,6 +40,24 @@ STALL_MIN_DURATION_S = 0.020
 def stall_speed(p: HduParams) -> float:
     """The stall threshold ``STALL_SPEED_FRACTION * v_no_load`` [m/s]."""
     return STALL_SPEED_FRACTION * p.no_load_speed
+
+
+def stall_offset(p: HduParams, velocity_gain: float) -> float:
+    """Smallest sudden position error that a linear position loop turns into a stall [m].
+
+    A proportional loop with velocity gain ``K_v`` [1/s] closes an error
+    ``e_0`` at ``v = K_v e_0 exp(-K_v t)``, which stays above the stall speed
+    for longer than the minimum duration if
+    ``e_0 > v_stall exp(K_v T_min) / K_v``. That is the offset a load must
+    have pushed a stiffness-controlled HDU away from its reference
+    (``F / K_D``) for its release to stall: 19.8 mm for the bench HDU
+    (``K_v`` = 47.2 1/s). It ignores the oil's spring-back and the valve's
+    saturation (reached at ``v_no_load / K_v``, 26 mm on the bench).
+    """
+    kv = float(velocity_gain)
+    if not kv > 0.0:
+        raise ValueError(f"velocity_gain = {velocity_gain!r}: must be > 0 [1/s]")
+    return stall_speed(p) * math.exp(kv * STALL_MIN_DURATION_S) / kv
 
 
 @dataclass(frozen=True)
