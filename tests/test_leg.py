@@ -17,6 +17,7 @@ import pytest  # noqa: E402
 
 import controllers.leg as legctl  # noqa: E402
 from controllers import registry  # noqa: E402
+from controllers.factories import loop_velocity_gain  # noqa: E402
 from legsim import leg_kinematics as lk  # noqa: E402
 from legsim.cli import main  # noqa: E402
 from legsim.config import load_scenario, resolve  # noqa: E402
@@ -24,7 +25,7 @@ from legsim.leg import LEG_SIGNALS, LegRig  # noqa: E402
 from legsim.leg_model import geometry_from_model, scene_path  # noqa: E402
 from legsim.loop import simulate  # noqa: E402
 from legsim.run import run  # noqa: E402
-from legsim.stall import stall_speed  # noqa: E402
+from legsim.stall import stall_offset, stall_speed  # noqa: E402
 
 G = 9.81
 HOME = (0.9, -1.8)
@@ -180,10 +181,11 @@ def test_drop_impedance_peak_ground_force_is_lower_than_position():
 @needs["stiffness"]
 @needs["impedance"]
 @pytest.mark.xfail(strict=True, reason=(
-    "open (issue 4): at the leg's stable default stiffness (2e4 N/m at the foot) the weight "
-    "deflects the knee reference by under 2 mm, so when the ground vanishes the position loop "
-    "returns at about 0.1 m/s, far below the 0.45 m/s stall speed; softer legs that would "
-    "stall (3e3-5e3 N/m) chatter on the rubber foot in stance (ground force std ~500 N)"))
+    "open (issue 4), see docs/trapdoor_study.md: where the leg stands still on its rubber "
+    "foot (foot stiffness >= 2e4 N/m) the weight offsets the knee reference by 1.6 mm, 0.06 "
+    "of the 25 mm a release needs to stall (legsim.stall.stall_offset), so the knee returns "
+    "at 0.1 m/s against a 0.45 m/s stall speed; softer legs whose offset would stall bounce "
+    "on the foot in stance (ground force std ~400 N)"))
 def test_trapdoor_stiffness_alone_stalls_and_impedance_does_not():
     st = run_leg("leg-trapdoor", **{"controller.mode": "stiffness"}).metrics
     im = run_leg("leg-trapdoor", **{"controller.mode": "impedance"}).metrics
@@ -193,6 +195,25 @@ def test_trapdoor_stiffness_alone_stalls_and_impedance_does_not():
               f"{m['knee.stall_speed_m_per_s']:.3f}); stalls {m['stall_events']}")
     assert st["stall_events"] >= 1
     assert im["stall_events"] == 0
+
+
+def test_trapdoor_offset_at_the_defaults_is_hookes_and_far_below_the_stall_offset():
+    """Why the xfail above fails: the weight's offset is F / K_D, an order below the stall's."""
+    cfg = load_scenario("leg-trapdoor", {"controller.mode": "stiffness"})
+    out = run(cfg, None, rrd=False)
+    s, m = out.result.signals, out.metrics
+    t = s["t"]
+    stance = (t > 0.1) & (t < 0.3)
+    end = t > t[-1] - 0.1
+    p = cfg.hdu_params("knee")
+    k_d = m["knee.stiffness_N_per_m"]
+    offset = np.mean(s["knee.x_D"][stance]) - np.mean(s["knee.x_D"][end])
+    load = np.mean(s["knee.F"][stance]) - np.mean(s["knee.F"][end])  # the links' weight stays
+    e_star = stall_offset(p, loop_velocity_gain(cfg.section("controller"), p))
+    print(f"knee offset {offset * 1e3:.2f} mm = {offset / e_star:.3f} of {e_star * 1e3:.1f} mm")
+    assert abs(offset) == pytest.approx(abs(load) / k_d, rel=0.02)  # Hooke, in cylinder space
+    assert abs(offset) < 0.1 * e_star
+    assert m["knee.peak_speed_m_per_s"] < stall_speed(p) and m["stall_events"] == 0
 
 
 def test_trapdoor_clamps_the_carriage_and_unloads_the_leg():
