@@ -194,7 +194,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
               f"{m['steps']} physics steps")
         for key in ("rise_time_s", "overshoot", "steady_state_error_m",
                     "stiffness_static_N_per_m", "stiffness_dynamic_N_per_m",
-                    "peak_ground_force_N", "stall_events"):
+                    "peak_ground_force_N", "stall_events", "chatter_events"):
             if key in m and m[key] is not None:
                 print(f"  {key} = {m[key]:.4g}")
         print(f"outputs: {out}/ (scenario.toml, signals.npz, metrics.json"

@@ -21,6 +21,13 @@ Definitions (all from ``signals.npz``, sampled at the control rate):
   settled signal is ``carriage_z``, or ``foot_z`` once the carriage is clamped.
 * ``steady_ground_force_N``: mean ground reaction over the last 20 % of the
   run; ``supported_weight_N``: every mass above the ground times g.
+* **Foot chatter** (``chatter_events``, event ``chatter``, level WARN): at
+  least `CHATTER_MIN_TOUCHDOWNS` touchdowns each less than `CHATTER_GAP_S`
+  after the one before. The slowest way the leg can bounce on its own is the
+  body on the leg's spring, 4-6 Hz for 31.7 kg on 2e4-4e4 N/m, and the
+  critically damped rubber foot does not bounce at all; touchdowns 20 times a
+  second or faster are a limit cycle of the control loop on the stiff foot
+  (a compliance too soft for it, see ``FOOT_STIFFNESS_NOTE``).
 """
 
 from __future__ import annotations
@@ -38,6 +45,11 @@ if TYPE_CHECKING:
 
 CONTACT_FORCE_N = 1.0
 """Ground reaction above which the foot counts as in contact [N]."""
+
+CHATTER_GAP_S = 0.05
+"""Touchdowns closer than this belong to one chatter episode [s]."""
+CHATTER_MIN_TOUCHDOWNS = 3
+"""Touchdowns an episode needs to count as chatter [-]."""
 
 HDU_NAMES = ("hip", "knee")
 
@@ -84,6 +96,25 @@ def _disturbance_time(rig: LegRig, t: np.ndarray, touchdowns: list[float]) -> fl
     return t0
 
 
+def chatter_episodes(touchdowns: list[float]) -> list[tuple[float, float, int]]:
+    """Foot chatter episodes (start [s], last touchdown [s], touchdowns) from touchdown times."""
+    out: list[tuple[float, float, int]] = []
+    if not touchdowns:
+        return out
+    start = None
+    n = 0
+    for a, b in zip(touchdowns, touchdowns[1:] + [math.inf], strict=True):
+        if start is None:
+            start, n = a, 1
+        if b - a < CHATTER_GAP_S:
+            n += 1
+            continue
+        if n >= CHATTER_MIN_TOUCHDOWNS:
+            out.append((start, a, n))
+        start = None
+    return out
+
+
 def leg_events(rig: LegRig, s: dict[str, np.ndarray]) -> list[Event]:
     """Touchdowns, lift-offs, stalls per HDU, force pulses and the trapdoor."""
     t = s["t"]
@@ -99,6 +130,10 @@ def leg_events(rig: LegRig, s: dict[str, np.ndarray]) -> list[Event]:
                                          "within 100 ms)"))
     for lo in up:
         ev.append(Event(lo, "liftoff", "foot lift-off"))
+    for a, b, n in chatter_episodes(down):
+        ev.append(Event(a, "chatter", f"foot chatter: {n} touchdowns in {(b - a) * 1e3:.0f} ms "
+                                      "(the compliance is too soft for the stiff foot; see "
+                                      "leg.foot_stiffness_z)", "WARN"))
     for n in HDU_NAMES:
         ev.extend(stall_events(n, t, s[f"{n}.v_p"], rig.params[n]))
     sec = rig.cfg.section("leg")
@@ -138,6 +173,7 @@ def leg_metrics(rig: LegRig, s: dict[str, np.ndarray]) -> dict[str, Any]:
     tail = t >= t[0] + 0.8 * (t[-1] - t[0])
     out["steady_ground_force_N"] = float(np.mean(s["foot_force_z"][tail]))
     out["supported_weight_N"] = rig.weight
+    out["chatter_events"] = len(chatter_episodes(down))
     total = 0
     for n in HDU_NAMES:
         p = rig.params[n]

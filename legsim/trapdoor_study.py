@@ -60,6 +60,7 @@ class Row:
         offset: Per HDU, the compliant reference's mean shift when the load vanishes [m].
         peak_speed: Per HDU, the largest piston speed after the trapdoor [m/s].
         stalls: Per HDU, stalls flagged.
+        chatter: Foot chatter episodes flagged (`legsim.leg_metrics.chatter_episodes`).
     """
 
     stiffness: float
@@ -70,6 +71,7 @@ class Row:
     offset: tuple[float, float]
     peak_speed: tuple[float, float]
     stalls: tuple[int, int]
+    chatter: int
 
     @property
     def still(self) -> bool:
@@ -97,7 +99,7 @@ def run_one(stiffness: float, mode: str) -> Row:
                  for n in HDUS)
     return Row(stiffness, mode, r.status, float(np.std(s["foot_force_z"][w])),
                float(m["supported_weight_N"]), offset, peak,
-               tuple(int(m[f"{n}.stall_events"]) for n in HDUS))
+               tuple(int(m[f"{n}.stall_events"]) for n in HDUS), int(m["chatter_events"]))
 
 
 def thresholds() -> dict[str, tuple[float, float, float]]:
@@ -126,7 +128,8 @@ def report(rows: Sequence[Row], th: dict[str, tuple[float, float, float]]) -> st
         "weight). *Offset*: how far the compliance law's reference `x_D` moves when the "
         "load vanishes: its mean in that window less its mean over the last 0.1 s (the "
         "weight's `F / K_D`). *Peak*: the largest piston speed "
-        "after the trapdoor.",
+        "after the trapdoor. *Chatter*: foot chatter episodes flagged (touchdowns 20 "
+        "times a second or faster, `legsim/leg_metrics.py`).",
         "",
         f"Stall rule (`legsim/stall.py`): above {vs_h:.3f} m/s (0.3 of the no-load speed) "
         "for more than 20 ms. A position loop with velocity gain K_v turns a sudden "
@@ -137,17 +140,18 @@ def report(rows: Sequence[Row], th: dict[str, tuple[float, float, float]]) -> st
         "`tests/test_stall.py`).",
         "",
         "| foot stiffness [N/m] | mode | ground std [N] | still | offset hip / knee [mm] "
-        "| peak hip / knee [m/s] | stalls hip / knee |",
-        "|---|---|---|---|---|---|---|",
+        "| peak hip / knee [m/s] | stalls hip / knee | chatter |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         if r.status != "completed":
-            lines.append(f"| {r.stiffness:.0e} | {r.mode} | {r.status} | | | | |")
+            lines.append(f"| {r.stiffness:.0e} | {r.mode} | {r.status} | | | | | |")
             continue
         lines.append(
             f"| {r.stiffness:.0e} | {r.mode} | {r.force_std:.0f} | "
             f"{'yes' if r.still else 'no'} | {r.offset[0] * 1e3:.1f} / {r.offset[1] * 1e3:.1f} "
-            f"| {r.peak_speed[0]:.2f} / {r.peak_speed[1]:.2f} | {r.stalls[0]} / {r.stalls[1]} |")
+            f"| {r.peak_speed[0]:.2f} / {r.peak_speed[1]:.2f} | {r.stalls[0]} / {r.stalls[1]} "
+            f"| {r.chatter} |")
     ok = [r for r in rows if r.status == "completed"]
     still = [r for r in ok if r.still and r.mode == "stiffness"]
     if still:

@@ -22,6 +22,7 @@ from legsim import leg_kinematics as lk  # noqa: E402
 from legsim.cli import main  # noqa: E402
 from legsim.config import load_scenario, resolve  # noqa: E402
 from legsim.leg import LEG_SIGNALS, LegRig  # noqa: E402
+from legsim.leg_metrics import chatter_episodes  # noqa: E402
 from legsim.leg_model import geometry_from_model, scene_path  # noqa: E402
 from legsim.loop import simulate  # noqa: E402
 from legsim.run import run  # noqa: E402
@@ -166,6 +167,28 @@ def test_leg_drop_signals_events_metrics_and_pressure_bounds():
 
 
 @needs["impedance"]
+def test_chatter_episodes_by_hand():
+    td = [0.1, 0.13, 0.16, 0.19, 0.5, 0.52, 0.9, 0.92, 0.94]
+    # 4 touchdowns 30 ms apart; 2 (too few); 3 at 20 ms
+    assert chatter_episodes(td) == [(0.1, 0.19, 4), (0.9, 0.94, 3)]
+    assert chatter_episodes([]) == [] and chatter_episodes([0.2, 0.45, 0.52]) == []
+
+
+@pytest.mark.parametrize(("stiffness", "chatter"), [(2e4, 0), (1e4, 1)])
+def test_too_soft_a_stance_is_flagged_as_foot_chatter(stiffness, chatter):
+    """At 1e4 N/m the compliance bounces the foot on the rubber; the default stands still."""
+    out = run_leg("leg-stance", **{"controller.mode": "impedance", "sim.duration": 0.5,
+                                   "leg.foot_stiffness_z": stiffness,
+                                   "leg.foot_stiffness_x": stiffness})
+    m, s = out.metrics, out.result.signals
+    f = s["foot_force_z"][(s["t"] > 0.1) & (s["t"] < 0.4)]  # settled, before any pulse
+    print(f"{stiffness:g} N/m: {len(m['touchdown_times_s'])} touchdowns, ground force std "
+          f"{np.std(f):.0f} N")
+    assert m["chatter_events"] == chatter
+    assert (np.std(f) > 0.1 * m["supported_weight_N"]) == bool(chatter)
+    assert sum(e["kind"] == "chatter" for e in m["events"]) == chatter
+
+
 def test_drop_impedance_peak_ground_force_is_lower_than_position():
     pos = run_leg("leg-drop", **{"controller.mode": "position"}).metrics
     imp = run_leg("leg-drop", **{"controller.mode": "impedance"}).metrics
