@@ -57,7 +57,9 @@ def run(
     (unless ``rrd`` is False) ``recording.rrd``.
 
     A diverged or interrupted run still writes everything it has, marked in
-    ``metrics.json`` by ``status`` and ``message``.
+    ``metrics.json`` by ``status`` and ``message``. If computing the events or
+    metrics fails (a bug), the signals and the recording are still written,
+    ``metrics.json`` says ``analysis_error``, and the error is raised after.
     """
     wall0 = time.perf_counter()
     rig = build_rig(cfg)
@@ -65,7 +67,11 @@ def run(
         on_start()  # the rig is built (compiled code loaded): the loop starts now
     result = simulate(rig, cfg["sim.duration"], cfg["sim.timestep"], cfg["sim.control_rate"],
                       progress=progress)
-    result.events.extend(rig.events(result.signals))
+    analysis_error: Exception | None = None
+    try:
+        result.events.extend(rig.events(result.signals))
+    except Exception as exc:  # keep the run; raised once its files are written
+        analysis_error = exc
     metrics: dict[str, Any] = {
         "scenario": cfg.name,
         "status": result.status,
@@ -75,8 +81,13 @@ def run(
         "steps": result.steps,
         "real_time_factor": result.sim_time_s / result.wall_time_s if result.wall_time_s else 0.0,
     }
-    if result.signals["t"].size >= 2:
-        metrics.update(rig.metrics(result.signals))
+    if result.signals["t"].size >= 2 and analysis_error is None:
+        try:
+            metrics.update(rig.metrics(result.signals))
+        except Exception as exc:
+            analysis_error = exc
+    if analysis_error is not None:
+        metrics["analysis_error"] = f"{type(analysis_error).__name__}: {analysis_error}"
     metrics["events"] = [{"t_s": e.t, "kind": e.kind, "text": e.text, "level": e.level}
                          for e in sorted(result.events, key=lambda e: e.t)]
     rrd_time = 0.0
@@ -96,6 +107,8 @@ def run(
 
     if out_dir is not None:
         write_run_dir(out_dir, fill)
+    if analysis_error is not None:
+        raise analysis_error
     code = {"completed": EXIT_OK, "diverged": EXIT_DIVERGED}.get(result.status,
                                                                   EXIT_INTERRUPTED)
     return Outcome(result, metrics, out_dir, code)

@@ -157,3 +157,23 @@ def test_leg_with_a_too_large_timestep_ends_as_divergence(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 3 and "simulation diverged at t = " in err
     assert json.loads((out / "metrics.json").read_text())["status"] == "diverged"
+
+
+def test_a_failing_analysis_keeps_the_simulated_run(tmp_path, monkeypatch):
+    """A bug in events or metrics must not cost the user the simulated signals."""
+    from legsim import run as run_mod
+    from legsim.bench import BenchRig
+
+    def broken(self, signals):
+        raise ZeroDivisionError("metrics bug")
+
+    monkeypatch.setattr(BenchRig, "metrics", broken)
+    cfg = load_scenario("bench-position-step", {"sim.duration": 0.05})
+    with pytest.raises(ZeroDivisionError, match="metrics bug"):
+        run_mod.run(cfg, tmp_path / "out", rrd=True)
+    m = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert m["analysis_error"] == "ZeroDivisionError: metrics bug"
+    assert m["status"] == "completed"
+    with np.load(tmp_path / "out" / "signals.npz") as s:
+        assert s["t"][-1] == pytest.approx(0.05, abs=1e-3)
+    assert (tmp_path / "out" / "recording.rrd").stat().st_size > 0
