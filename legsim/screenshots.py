@@ -17,7 +17,7 @@ from pathlib import Path
 
 from legsim.config import REPO_ROOT
 
-SHOTS: tuple[str, ...] = ("leg-drop", "bench-impedance-release")
+SHOTS: tuple[str, ...] = ("leg-drop", "bench-impedance-release", "bench-release-stall")
 """Scenarios shown in the README, in order."""
 
 WINDOW_PX = (1600, 900)
