@@ -48,7 +48,13 @@ J_c^T K J_c and J_c^T D J_c, with no cross-coupling; the full foot-space complia
 at the default gains (3 mm of x_D at about 50 Hz, measured 2026-12-14). The leg
 scenarios also turn the eq. (19) feedforward off: on the leg its load-rate term, fed by
 the ground reaction on the stiff rubber foot, made the standing foot chatter (ground
-force std 660 N with it, 0 without, position mode)."""
+force std 660 N with it, 0 without, position mode). They filter the velocity of the
+damping law at 5 Hz instead of the bench's 10 Hz: with the leg in the air (after the
+trapdoor) the 10 Hz filter let impedance control pump the hip cylinder's oil-column
+resonance with the leg's inertia into a 48 Hz limit cycle (0.15 m/s, +-13 MPa of load
+pressure, measured 2026-12-15); at 5 Hz it decays, and the drop's peak force changes by
+0.3 %. PAPER.md's feasibility study also found that velocity fed back through the
+position loop needs heavy filtering."""
 
 
 def _leg_hdu_keys(prefix: str) -> list[Key]:

@@ -239,6 +239,20 @@ def test_trapdoor_offset_at_the_defaults_is_hookes_and_far_below_the_stall_offse
     assert m["knee.peak_speed_m_per_s"] < stall_speed(p) and m["stall_events"] == 0
 
 
+@pytest.mark.parametrize("mode", ["position", "stiffness", "impedance", "traditional-impedance"])
+def test_unloaded_leg_comes_to_rest_in_the_air(mode):
+    """After the trapdoor nothing drives the leg: no limit cycle may stay (48 Hz one, fixed)."""
+    out = run_leg("leg-trapdoor", **{"controller.mode": mode, "sim.duration": 1.5})
+    s = out.result.signals
+    tail = s["t"] > 1.3
+    for n in ("hip", "knee"):
+        v = np.max(np.abs(s[f"{n}.v_p"][tail]))
+        p_l = np.ptp(s[f"{n}.p_L"][tail])
+        print(f"{mode} {n}: |v| {v:.2e} m/s, p_L swing {p_l:.3g} Pa over the last 0.2 s")
+        assert v < 1e-3 and p_l < 1e5
+    assert math.isfinite(out.metrics["settling_time_s"])
+
+
 def test_trapdoor_clamps_the_carriage_and_unloads_the_leg():
     out = run_leg("leg-trapdoor")
     s = out.result.signals
