@@ -156,14 +156,16 @@ def _cmd_list() -> int:
 
 
 def _cmd_keys(prefix: str) -> int:
-    from legsim.config import SCHEMA
+    from legsim.config import MODEL_DEFAULTS, SCHEMA
 
     for k in SCHEMA.values():
         if not k.name.startswith(prefix):
             continue
         rng = ", ".join(k.choices) if k.choices else k.range_text()
         unit = f" [{k.unit}]" if k.unit not in ("", "-") else ""
-        print(f"{k.name}{unit} = {k.default!r}: {k.doc} ({rng})")
+        other = "".join(f"; {m} model: {d[k.name]!r}" for m, d in MODEL_DEFAULTS.items()
+                        if k.name in d)
+        print(f"{k.name}{unit} = {k.default!r}{other}: {k.doc} ({rng})")
     return 0
 
 

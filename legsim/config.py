@@ -162,6 +162,17 @@ def register(keys: Iterable[Key]) -> None:
         SCHEMA[k.name] = k
 
 
+MODEL_DEFAULTS: dict[str, dict[str, Any]] = {}
+"""Per ``sim.model``, defaults that differ from the schema's (applied before a scenario's
+own values; `legsim keys` lists them after the key)."""
+
+
+def register_model_defaults(model: str, values: Mapping[str, Any]) -> None:
+    """Give keys other defaults when ``sim.model`` is ``model`` (checked against the schema)."""
+    MODEL_DEFAULTS.setdefault(model, {}).update(
+        {k: SCHEMA[k].check(v) for k, v in values.items()})
+
+
 def extend_choices(name: str, choices: Iterable[str]) -> None:
     """Allow more values for a text key (a controller registering its mode)."""
     k = SCHEMA[name]
@@ -278,9 +289,12 @@ def resolve(flat: Mapping[str, Any], source: str = "", name: str = "") -> Config
         ConfigError: an unknown key or a value out of range.
     """
     values: dict[str, Any] = {k: key.default for k, key in SCHEMA.items()}
-    for k, v in flat.items():
+    for k in flat:
         if k not in SCHEMA:
             raise ConfigError(unknown_key_message(k))
+    model = SCHEMA["sim.model"].check(flat.get("sim.model", values["sim.model"]))
+    values.update(MODEL_DEFAULTS.get(model, {}))
+    for k, v in flat.items():
         values[k] = SCHEMA[k].check(v)
     cfg = Config(values, source=source, name=name)
     for sec in ("hdu", "load_hdu"):

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from legsim.config import Key, _hdu_keys, register
+from legsim.config import Key, _hdu_keys, register, register_model_defaults
 
 LEG_HDU_DEFAULTS = {"stroke": 0.08, "piston_area": 3.78e-4, "valve_rated_flow": 20.0 / 60e3}
 """Fields of the leg HDUs that differ from the bench HDU's defaults [SI].
@@ -45,11 +45,13 @@ below the position loop's and still damps the rebound.
 Mapping: by default (leg.impedance_space = "cylinder") each HDU gets the diagonal of
 J_c^T K J_c and J_c^T D J_c, with no cross-coupling; the full foot-space compliance
 ("foot"), which shifts each HDU's reference by the other HDU's load, oscillated in the air
-at the default gains (3 mm of x_D at about 50 Hz, measured 2026-12-14). The leg
-scenarios also turn the eq. (19) feedforward off: on the leg its load-rate term, fed by
+at the default gains (3 mm of x_D at about 50 Hz, measured 2026-12-14).
+
+Leg controller defaults (`LEG_CONTROLLER_DEFAULTS`, applied to every run with
+sim.model = "leg"): the eq. (19) feedforward is off: on the leg its load-rate term, fed by
 the ground reaction on the stiff rubber foot, made the standing foot chatter (ground
-force std 660 N with it, 0 without, position mode). They filter the velocity of the
-damping law at 5 Hz instead of the bench's 10 Hz: with the leg in the air (after the
+force std 660 N with it, 0 without, position mode). And the velocity of the damping law
+is filtered at 5 Hz instead of the bench's 10 Hz: with the leg in the air (after the
 trapdoor) the 10 Hz filter let impedance control pump the hip cylinder's oil-column
 resonance with the leg's inertia into a 48 Hz limit cycle (0.15 m/s, +-13 MPa of load
 pressure, measured 2026-12-15); at 5 Hz it decays, and the drop's peak force changes by
@@ -107,3 +109,8 @@ LEG_KEYS: list[Key] = [
 ]
 
 register(LEG_KEYS)
+
+LEG_CONTROLLER_DEFAULTS = {"controller.feedforward": False, "controller.velocity_filter": 5.0}
+"""Controller defaults of every leg scenario (``sim.model = "leg"``); see FOOT_STIFFNESS_NOTE."""
+
+register_model_defaults("leg", LEG_CONTROLLER_DEFAULTS)

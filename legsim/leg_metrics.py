@@ -98,21 +98,12 @@ def _disturbance_time(rig: LegRig, t: np.ndarray, touchdowns: list[float]) -> fl
 
 def chatter_episodes(touchdowns: list[float]) -> list[tuple[float, float, int]]:
     """Foot chatter episodes (start [s], last touchdown [s], touchdowns) from touchdown times."""
-    out: list[tuple[float, float, int]] = []
     if not touchdowns:
-        return out
-    start = None
-    n = 0
-    for a, b in zip(touchdowns, touchdowns[1:] + [math.inf], strict=True):
-        if start is None:
-            start, n = a, 1
-        if b - a < CHATTER_GAP_S:
-            n += 1
-            continue
-        if n >= CHATTER_MIN_TOUCHDOWNS:
-            out.append((start, a, n))
-        start = None
-    return out
+        return []
+    td = np.asarray(touchdowns)
+    runs = np.split(td, np.nonzero(np.diff(td) >= CHATTER_GAP_S)[0] + 1)
+    return [(float(r[0]), float(r[-1]), int(r.size)) for r in runs
+            if r.size >= CHATTER_MIN_TOUCHDOWNS]
 
 
 def leg_events(rig: LegRig, s: dict[str, np.ndarray]) -> list[Event]:

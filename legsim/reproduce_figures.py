@@ -98,10 +98,9 @@ def fig16(R, out: Path) -> str:
         axes[0].plot(s["t"], s["x_p"] * 1e3, ":", color=f"C{i}", lw=1.5,
                      label=f"K_ref = 5.5e5 (fitted), C_D = {cs[i]}")
     for i, c in ((1, "5e4"), (2, "1e5")):
-        for lab, sty in ((f"lit{i}", "-"), (f"litq{i}", "--")):
+        for lab, sty, name in ((f"lit{i}", "-", "literal"),
+                               (f"litq{i}", "--", "literal, no p' terms")):
             s = R[lab]["s"]
-            name = "literal" if lab.startswith("lit") and not lab.startswith("litq") else \
-                "literal, no p' terms"
             axes[1].plot(s["t"], s["x_p"] * 1e3, sty, color=f"C{i}", lw=1,
                          label=f"{name}, C_D = {c}")
     s = R["damp0"]["s"]

@@ -67,11 +67,15 @@ def run(
         on_start()  # the rig is built (compiled code loaded): the loop starts now
     result = simulate(rig, cfg["sim.duration"], cfg["sim.timestep"], cfg["sim.control_rate"],
                       progress=progress)
+    analysis: dict[str, Any] = {}
     analysis_error: Exception | None = None
-    try:
+    try:  # a bug here must not cost the run: its files are written, then it is raised
         result.events.extend(rig.events(result.signals))
-    except Exception as exc:  # keep the run; raised once its files are written
+        if result.signals["t"].size >= 2:
+            analysis = rig.metrics(result.signals)
+    except Exception as exc:
         analysis_error = exc
+        analysis = {"analysis_error": f"{type(exc).__name__}: {exc}"}
     metrics: dict[str, Any] = {
         "scenario": cfg.name,
         "status": result.status,
@@ -80,14 +84,8 @@ def run(
         "wall_time_s": result.wall_time_s,
         "steps": result.steps,
         "real_time_factor": result.sim_time_s / result.wall_time_s if result.wall_time_s else 0.0,
+        **analysis,
     }
-    if result.signals["t"].size >= 2 and analysis_error is None:
-        try:
-            metrics.update(rig.metrics(result.signals))
-        except Exception as exc:
-            analysis_error = exc
-    if analysis_error is not None:
-        metrics["analysis_error"] = f"{type(analysis_error).__name__}: {analysis_error}"
     metrics["events"] = [{"t_s": e.t, "kind": e.kind, "text": e.text, "level": e.level}
                          for e in sorted(result.events, key=lambda e: e.t)]
     rrd_time = 0.0

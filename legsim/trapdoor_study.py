@@ -26,9 +26,8 @@ import numpy as np
 
 from controllers.factories import loop_velocity_gain
 from legsim.config import REPO_ROOT, load_scenario
-from legsim.loop import simulate
 from legsim.outputs import atomic_write_text
-from legsim.run import build_rig
+from legsim.run import run
 from legsim.stall import stall_offset, stall_speed
 
 STIFFNESSES_N_PER_M: tuple[float, ...] = (1e3, 2e3, 5e3, 1e4, 2e4, 4e4)
@@ -84,11 +83,10 @@ def run_one(stiffness: float, mode: str) -> Row:
     cfg = load_scenario("leg-trapdoor", {
         "controller.mode": mode, "leg.foot_stiffness_z": stiffness,
         "leg.foot_stiffness_x": stiffness})
-    rig = build_rig(cfg)
-    r = simulate(rig, cfg["sim.duration"], cfg["sim.timestep"], cfg["sim.control_rate"])
+    out = run(cfg, None, rrd=False)
+    r, m = out.result, out.metrics
     s = r.signals
     t = s["t"]
-    m = rig.metrics(s)
     t_open = cfg["leg.trapdoor_time"]
     w = (t >= STANCE_WINDOW_S[0]) & (t < STANCE_WINDOW_S[1])
     after = t >= t_open

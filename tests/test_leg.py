@@ -357,3 +357,13 @@ def test_cylinder_loads_at_rest_are_the_holding_forces():
     assert fh == pytest.approx(rig.f_hold[0], rel=0.02, abs=2.0)
     assert fk == pytest.approx(rig.f_hold[1], rel=0.02)
     assert fk > 1000.0  # the knee carries the body (1.77 kN at home)
+
+
+def test_leg_runs_get_the_leg_controller_defaults_unless_set():
+    """A leg scenario need not repeat them; a bench keeps the schema's; an explicit value wins."""
+    leg = resolve({"sim.model": "leg"})
+    assert leg["controller.feedforward"] is False and leg["controller.velocity_filter"] == 5.0
+    bench = resolve({})
+    assert bench["controller.feedforward"] is True and bench["controller.velocity_filter"] == 10.0
+    assert resolve({"sim.model": "leg", "controller.velocity_filter": 10.0})[
+        "controller.velocity_filter"] == 10.0
