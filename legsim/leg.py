@@ -310,7 +310,6 @@ class LegRig(Rig):
         ch, ck = self.cyl
         xh, vh = c.piston(ch)
         xk, vk = c.piston(ck)
-        qp = d.qpos
         fh, fk = self.cylinder_loads()
         if 0.0 <= self.trapdoor_time <= t and not self.trapdoor_open:
             self._open_trapdoor()
