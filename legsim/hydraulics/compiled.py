@@ -124,4 +124,34 @@ def advance_one(s, c, x, v, dt):
     return advance(s, c, x, v, dt)
 
 
-jitcache.guard(advance_one)
+_PS, _KD, _DPL, _CN = (CONSTANT_FIELDS.index(n) for n in ("ps", "k_d", "dp_lam", "c_n"))
+PS_COLUMN = _PS
+"""Column of the supply pressure ``ps`` in a constants row."""
+_supply_flow = _hy.supply_flow
+
+
+@jitcache.njit_cached
+def supply_draws(state, const, rows, out):
+    """`legsim.hydraulics.equations.supply_flow` of HDUs ``rows`` into ``out`` [m^3/s].
+
+    Args:
+        state: State rows (`STATE_FIELDS`), shape (n, 10).
+        const: Constants rows (`CONSTANT_FIELDS`), shape (n, `N_CONSTANTS`); the
+            supply pressure ``ps`` is read from them.
+        rows: The rows to read, shape (m,).
+        out: Output, shape (m,).
+
+    Returns:
+        The sum of ``out`` [m^3/s].
+    """
+    total = 0.0
+    for j in range(rows.shape[0]):
+        s = state[rows[j]]
+        c = const[rows[j]]
+        q = _supply_flow(s[0], s[2], s[3], c[_PS], c[_KD], c[_DPL], c[_CN])
+        out[j] = q
+        total += q
+    return total
+
+
+jitcache.guard(advance_one, supply_draws)

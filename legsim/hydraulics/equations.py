@@ -114,6 +114,37 @@ def null_leakage_flows(
     return c_n * (p_s + p_0 - 2.0 * p_1), c_n * (2.0 * p_2 - p_s - p_0)
 
 
+def supply_flow(
+    x_v: float, p_1: float, p_2: float, p_s: float, k_d: float, dp_laminar: float, c_n: float
+) -> float:
+    """Flow the valve draws from its supply port P [m^3/s] (`valve_flows`, `null_leakage_flows`).
+
+    The metering land open to P, and the two lands' leakage from P::
+
+        x_v >= 0:  Q_s = K_d x_v sqrt(p_s - p_1)   + c_n (p_s - p_1) + c_n (p_s - p_2)
+        x_v <  0:  Q_s = K_d |x_v| sqrt(p_s - p_2) + c_n (p_s - p_1) + c_n (p_s - p_2)
+
+    the square roots `signed_sqrt` (a chamber above ``p_s`` pushes oil back: ``Q_s < 0``).
+
+    Args:
+        x_v: Spool displacement [m].
+        p_1: Chamber 1 pressure [Pa].
+        p_2: Chamber 2 pressure [Pa].
+        p_s: Supply pressure at P [Pa].
+        k_d: Flow coefficient [m^3 / (s m sqrt(Pa))].
+        dp_laminar: Laminar transition pressure drop [Pa].
+        c_n: Leakage conductance of one valve land [m^3/(s Pa)].
+
+    Returns:
+        ``Q_s`` [m^3/s], positive out of the supply.
+    """
+    if x_v >= 0.0:
+        q = k_d * x_v * signed_sqrt(p_s - p_1, dp_laminar)
+    else:
+        q = -k_d * x_v * signed_sqrt(p_s - p_2, dp_laminar)
+    return q + c_n * (p_s - p_1) + c_n * (p_s - p_2)
+
+
 def chamber_volumes(
     x: float, area: float, stroke: float, v_dead_1: float, v_dead_2: float
 ) -> tuple[float, float]:

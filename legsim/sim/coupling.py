@@ -76,7 +76,12 @@ class Coupling:
         model: The native `MjModel`.
         data: The native `MjData`.
         cylinders: The bound cylinders.
+        supply: A shared supply feeding some of them (`legsim.sim.supply_link.SupplyLink`,
+            `attach_supply`), stepped at the start of `substeps`; None (the default):
+            each HDU's ``supply_pressure`` is held, an ideal supply.
     """
+
+    supply = None
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, cylinders: list[Cylinder]):
         self.model = model
@@ -109,6 +114,22 @@ class Coupling:
                           d.ten_velocity, d.ctrl)
             self._kernel(0, 0.0, *self._args)  # load (or compile) it now, not mid-run
 
+    @property
+    def compiled(self) -> bool:
+        """Whether the steps run in compiled code."""
+        return self._kernel is not None
+
+    def hdu_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """The bound HDU states and constants, shapes (ncyl, 10) and (ncyl, N_CONSTANTS).
+
+        Rows in the order of `cylinders`; `legsim.hydraulics.compiled` names the columns.
+        """
+        return self._state, self._const
+
+    def attach_supply(self, link) -> None:
+        """Feed the link's HDUs from its shared supply from now on (`supply`)."""
+        self.supply = link
+
     def piston(self, c: Cylinder) -> tuple[float, float]:
         """Piston position [m] and velocity [m/s] of a cylinder (after ``mj_step1``)."""
         d = self.data
@@ -131,6 +152,8 @@ class Coupling:
         """
         if self._n != len(self.cylinders):
             self._bind()
+        if self.supply is not None:
+            self.supply.advance(n * dt)
         if self._kernel is not None:
             self._kernel(n, dt, *self._args)
             return
