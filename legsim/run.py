@@ -29,7 +29,7 @@ from legsim.outputs.files import atomic_write_text, write_json, write_npz, write
 from legsim.scenario.files import load_scenario
 from legsim.scenario.schema import rig_spec
 from legsim.sim.events import Event
-from legsim.sim.loop import Rig, RunResult, simulate
+from legsim.sim.loop import Rig, RunResult, signal_names, simulate
 
 EXIT_OK, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 3, 130  # 2 (bad input) is the CLI's
 EXIT_CODES = {"completed": EXIT_OK, "diverged": EXIT_DIVERGED, "interrupted": EXIT_INTERRUPTED}
@@ -157,7 +157,7 @@ def run(
         if on_start is not None:
             on_start(rig)  # the rig is built (compiled code loaded): the loop starts now
     except KeyboardInterrupt:  # between "simulating" and the loop: still a run, with no sample
-        result = RunResult({n: np.zeros(0) for n in rig.signal_names}, "interrupted",
+        result = RunResult({n: np.zeros(0) for n in signal_names(rig)}, "interrupted",
                            "interrupted at t = 0 s, before the first sample", 0, 0.0)
     else:
         result = simulate(rig, cfg["sim.duration"], cfg["sim.timestep"],

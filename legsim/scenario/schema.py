@@ -20,7 +20,9 @@ from typing import Any
 from controllers.modes import MODES
 from controllers.plant_model import ModelErrors
 from legsim.config.key import Key, record_keys
+from legsim.hydraulics.supply import SupplyParams
 from legsim.rigs.spec import RigSpec
+from legsim.rigs.supply import SUPPLY_MODELS
 from legsim.rigs.table import RIGS
 from legsim.sensors.params import PROFILES, SensorParams
 
@@ -38,9 +40,13 @@ SHARED_KEYS: tuple[Key, ...] = (
         choices=tuple(PROFILES)),
     *record_keys("sensors", SensorParams),
     *record_keys("model", ModelErrors),
+    Key("supply.model", "ideal", "", "the HDUs' hydraulic supply: 'ideal' (each HDU at its "
+        "constant hdu supply_pressure) or 'shared' (one pump, accumulator and line for all, "
+        "supply.*)", choices=SUPPLY_MODELS),
+    *record_keys("supply", SupplyParams),
 )
-"""The keys every scenario has: the run, the mode, the HDU sensors and the controller's
-model errors."""
+"""The keys every scenario has: the run, the mode, the HDU sensors, the controller's
+model errors and the hydraulic supply."""
 
 SHARED = {k.name: k for k in SHARED_KEYS}
 

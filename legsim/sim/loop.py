@@ -6,7 +6,8 @@ controllers. The loop only sequences them::
     for each control sample k (t_k = k / rate):
         mj_step1                      fresh kinematics
         row = rig.sample(t_k)         sensors -> controllers -> held commands;
-                                      the row of recorded signals
+                                      the row of recorded signals (and of the
+                                      shared supply, if the coupling has one)
         rig.check(t_k, row)           divergence -> SimulationDiverged
         coupling.substeps(N, dt)      N physics steps with held commands:
                                       step2, then (step1, step2) N - 1 times
@@ -86,6 +87,12 @@ class Rig(ABC):
         """The `legsim.rigs.spec.RigAnalysis` of this rig's configuration."""
 
 
+def signal_names(rig: Rig) -> tuple[str, ...]:
+    """The columns a run of ``rig`` records: the rig's, then its shared supply's if any."""
+    supply = rig.coupling.supply
+    return rig.signal_names + (supply.signal_names if supply is not None else ())
+
+
 def simulate(
     rig: Rig,
     duration: float,
@@ -108,7 +115,8 @@ def simulate(
     period = 1.0 / control_rate
     n_sub = round(period / timestep)
     n_ctrl = round(duration * control_rate) + 1
-    names = rig.signal_names
+    names = signal_names(rig)
+    supply = rig.coupling.supply
     buf = np.full((n_ctrl, len(names)), np.nan)
     coupling = rig.coupling
     model, data = coupling.model, coupling.data
@@ -123,7 +131,7 @@ def simulate(
             t = k * period
             step1()
             row = rig.sample(k, t)
-            buf[k] = row
+            buf[k] = row if supply is None else row + supply.row()
             rig.check(t, row)
             if k == n_ctrl - 1:
                 k += 1

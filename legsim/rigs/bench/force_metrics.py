@@ -59,6 +59,8 @@ def excitation(cfg: Config) -> tuple[float, list[float], float]:
     changes, drives, below = [0.0], [], 0.0
     if cfg["reference.kind"] == "step":
         changes.append(cfg["reference.time"])
+    if cfg["reference.kind"] == "sine":
+        changes.append(cfg["reference.time"] + cfg["reference.cycles"] / cfg["reference.frequency"])
     kind, t0 = cfg["load.kind"], cfg["load.time"]
     if kind in ("step", "sine", "random"):
         changes.append(t0)

@@ -23,12 +23,19 @@ LOAD_SOURCES = ("hdu", "ideal", "position")
 """Values of ``load.source``."""
 
 BENCH_KEYS: tuple[Key, ...] = (
-    Key("reference.kind", "constant", "", "piston position reference",
-        choices=("constant", "step")),
+    Key("reference.kind", "constant", "", "piston position reference (sine: "
+        "reference.amplitude sin(2 pi reference.frequency (t - reference.time)) for "
+        "reference.cycles periods, then back at reference.initial)",
+        choices=("constant", "step", "sine")),
     Key("reference.initial", 0.025, "m", "initial piston position (from retracted end)",
         0.0, 1.0),
     Key("reference.amplitude", 0.0, "m", "step size of the position reference", -1.0, 1.0),
-    Key("reference.time", 0.1, "s", "time of the reference step", 0.0, 3600.0),
+    Key("reference.time", 0.1, "s", "time of the reference step, start of the sine",
+        0.0, 3600.0),
+    Key("reference.frequency", 1.0, "Hz", "sine reference: frequency", 0.0, 1e3,
+        lo_open=True),
+    Key("reference.cycles", 1.0, "-", "sine reference: number of periods", 0.0, 1e6,
+        lo_open=True),
     Key("reference.force_kind", "constant", "", "force reference of the force school's modes "
         "(force: tracked; force-impedance: its feedforward F_ff)",
         choices=FORCE_REFERENCE_KINDS),

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from legsim.analysis.signals import dynamic_stiffness, static_stiffness, step_metrics
+from legsim.analysis.supply import supply_metrics
 from legsim.config.record import Config
 from legsim.rigs.bench.force_metrics import school_metrics
 from legsim.rigs.bench.paper_metrics import paper_metrics
@@ -28,6 +29,7 @@ def bench_metrics(cfg: Config, s: dict[str, np.ndarray]) -> dict[str, Any]:
     * The limit-cycle rule, the force school's figures and the rendered
       impedance under an imposed motion,
       `legsim.rigs.bench.force_metrics.school_metrics`.
+    * On a shared supply, its figures (`legsim.analysis.supply.supply_metrics`).
     """
     out: dict[str, Any] = {}
     t = s["t"]
@@ -58,4 +60,5 @@ def bench_metrics(cfg: Config, s: dict[str, np.ndarray]) -> dict[str, Any]:
             out["stiffness_dynamic_N_per_m"] = math.nan
     out.update(paper_metrics(cfg, s))
     out.update(school_metrics(cfg, s))
+    out.update(supply_metrics(s, cfg["supply.set_point"], cfg["supply.precharge"]))
     return out

@@ -25,6 +25,7 @@ from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.inputs.loads import LoadProfile
 from legsim.rigs.bench.analysis import BenchAnalysis
 from legsim.rigs.bench.model import BENCH_SCENE, BENCH_SIGNALS
+from legsim.rigs.supply import attach_supply
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
 from legsim.sim.coupling import Coupling, bind_cylinder
@@ -44,9 +45,13 @@ def load_profile(cfg: Config) -> LoadProfile:
 
 def reference(cfg: Config, t: np.ndarray) -> np.ndarray:
     """The position reference ``x_r(t)`` [m] on the sample times."""
-    x0 = cfg["reference.initial"]
+    x0, a, t0 = cfg["reference.initial"], cfg["reference.amplitude"], cfg["reference.time"]
     if cfg["reference.kind"] == "step":
-        return np.where(t >= cfg["reference.time"], x0 + cfg["reference.amplitude"], x0)
+        return np.where(t >= t0, x0 + a, x0)
+    if cfg["reference.kind"] == "sine":
+        f = cfg["reference.frequency"]
+        on = (t >= t0) & (t < t0 + cfg["reference.cycles"] / f)
+        return x0 + np.where(on, a * np.sin(2.0 * math.pi * f * (t - t0)), 0.0)
     return np.full_like(t, x0)
 
 
@@ -154,6 +159,8 @@ class BenchRig(Rig):
                 velocity_gain=lp.piston_area / (lp.flow_gain * lp.valve_gain),
                 u_max=lp.command_max, dt=period))
         self.coupling = Coupling(m, d, cyl)
+        # the tested HDU only: the load HDU stands for the bench's own load machine
+        self.supply = attach_supply(cfg, self.coupling, [self.tested])
         self.tested_cyl = cyl[0]
         self.cell_adr = int(m.sensor_adr[element_id(m, mujoco.mjtObj.mjOBJ_SENSOR, "load_cell")])
         self._start(f0)

@@ -29,6 +29,10 @@ def validate(cfg: Config) -> None:
     if cfg["reference.kind"] == "step" and not 0.0 <= x1 <= stroke:
         raise ConfigError(f"reference.amplitude = {cfg['reference.amplitude']:g} m: the "
                           f"step ends at {x1:g} m, outside the stroke [0, {stroke:g}] m")
+    a = abs(cfg["reference.amplitude"])
+    if cfg["reference.kind"] == "sine" and not (x0 - a >= 0.0 and x0 + a <= stroke):
+        raise ConfigError(f"reference.amplitude = {cfg['reference.amplitude']:g} m: the "
+                          f"sine about {x0:g} m leaves the stroke [0, {stroke:g}] m")
     if cfg["load.source"] == "position":
         if cfg["load.kind"] != "none":
             raise ConfigError(f"load.kind = {cfg['load.kind']!r}: the position source "

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from legsim.analysis.stall import find_stalls, stall_events, stall_speed
+from legsim.analysis.supply import supply_metrics
 from legsim.rigs.leg.signals import CONTACT_FORCE_N, HDU_NAMES  # noqa: F401
 from legsim.sim.events import Event
 
@@ -180,4 +181,6 @@ def leg_metrics(rig: Any, s: dict[str, np.ndarray]) -> dict[str, Any]:
         out[f"{n}.stiffness_N_per_m"] = rig.impedance.stiffness[HDU_NAMES.index(n)]
         out[f"{n}.damping_N_s_per_m"] = rig.impedance.damping[HDU_NAMES.index(n)]
     out["stall_events"] = total
+    cfg = rig.cfg
+    out.update(supply_metrics(s, cfg["supply.set_point"], cfg["supply.precharge"]))
     return out

@@ -49,6 +49,7 @@ from legsim.rigs.leg.model import scene_path
 from legsim.rigs.leg.sensing import LegSensing
 from legsim.rigs.leg.signals import CONTACT_FORCE_N, HDU_FIELDS, HDU_NAMES, LEG_SIGNALS
 from legsim.rigs.leg.statics import LegStatics, holding_forces, leg_statics, set_pose
+from legsim.rigs.supply import attach_supply
 from legsim.sim.coupling import Coupling, bind_cylinder
 from legsim.sim.events import SimulationDiverged, check_finite
 from legsim.sim.loop import Rig
@@ -82,6 +83,7 @@ class LegRig(Rig):
         self.hdus = {n: HduActuator(n, p) for n, p in self.params.items()}
         cyl = [bind_cylinder(m, f"{n}_cylinder", self.hdus[n]) for n in HDU_NAMES]
         self.coupling = Coupling(m, d, cyl)
+        self.supply = attach_supply(cfg, self.coupling, [self.hdus[n] for n in HDU_NAMES])
         self.cyl = cyl
         self._bind_names(m)
         self.qadr, self.foot_site = st.qadr, st.foot_site
