@@ -154,4 +154,11 @@ def supply_draws(state, const, rows, out):
     return total
 
 
-jitcache.guard(advance_one, supply_draws)
+@jitcache.njit_cached
+def hold_supply_pressure(const, rows, p_s):
+    """Write the supply pressure ``p_s`` [Pa] into the constants rows ``rows``."""
+    for j in range(rows.shape[0]):
+        const[rows[j], _PS] = p_s
+
+
+jitcache.guard(advance_one, supply_draws, hold_supply_pressure)

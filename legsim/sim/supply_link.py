@@ -39,6 +39,9 @@ then ``<hdu>.Q_s`` [m^3/s], each HDU's draw (`SupplyLink.signal_names`)."""
 class SupplyLink:
     """A `SharedSupply` wired to HDUs of a `Coupling`.
 
+    Built at the start of a run, with the HDUs at rest: their chambers are moved to
+    the rest pressures of the supply's (`_start_at`).
+
     Args:
         coupling: The coupling the HDUs are bound into (`legsim.sim.coupling.Coupling`).
         params: The supply's parameters.
@@ -62,33 +65,57 @@ class SupplyLink:
                              dtype=np.intp)
         self.draws = np.zeros(len(self.hdus))
         self.signal_names = SUPPLY_SIGNALS + tuple(f"{h.name}.Q_s" for h in self.hdus)
+        from legsim.hydraulics import compiled
+
+        self._kernels = ((compiled.supply_draws, compiled.hold_supply_pressure)
+                         if coupling.compiled else None)
         self._fresh = False
+        self._q = 0.0
         self.supply = SharedSupply(params, self._draw())
-        self._hold(self.supply.p_port)
+        for _ in range(5):  # at rest: the draw at the pressure the draw gives (a fixed point)
+            self._start_at(self.supply.p_port)
+            self.supply = SharedSupply(params, self._draw())
+        self._start_at(self.supply.p_port)
+
+    def _start_at(self, p_s: float) -> None:
+        """Hold ``p_s`` [Pa] and move each HDU's chambers by half its change, load kept.
+
+        A centred valve's chambers rest at ``(p_s + p_0 +- p_L) / 2``
+        (`legsim.hydraulics.plant.equilibrium_state`): an HDU started at rest for its
+        nominal ``supply_pressure`` is then at rest for the supply's pressure.
+        """
+        for h in self.hdus:
+            d = 0.5 * (p_s - h.constants.ps)
+            s = h.state
+            h.state = s._replace(p_1=s.p_1 + d, p_2=s.p_2 + d)
+        self._hold(p_s)
 
     def _draw(self) -> float:
         """Each HDU's draw now into `draws`; their sum [m^3/s]."""
-        state, const = self.coupling.hdu_arrays()
-        if self.coupling.compiled:
-            from legsim.hydraulics.compiled import supply_draws
-
-            return float(supply_draws(state, const, self.rows, self.draws))
+        if self._kernels is not None:
+            state, const = self.coupling.hdu_arrays()
+            self._q = q = self._kernels[0](state, const, self.rows, self.draws)
+            return q
         for j, h in enumerate(self.hdus):
             s, c = h.state, h.constants
             self.draws[j] = hy.supply_flow(s.x_v, s.p_1, s.p_2, c.ps, c.k_d, c.dp_lam, c.c_n)
-        return float(self.draws.sum())
+        self._q = q = float(self.draws.sum())
+        return q
 
     def _hold(self, p_s: float) -> None:
         """Give every HDU's valve the supply pressure ``p_s`` [Pa]."""
-        from legsim.hydraulics.compiled import PS_COLUMN
-
-        self.coupling.hdu_arrays()[1][self.rows, PS_COLUMN] = p_s
         for h in self.hdus:
             h.constants.ps = p_s
+        if self._kernels is not None:
+            self._kernels[1](self.coupling.hdu_arrays()[1], self.rows, p_s)
+        else:
+            from legsim.hydraulics.compiled import PS_COLUMN
+
+            self.coupling.hdu_arrays()[1][self.rows, PS_COLUMN] = p_s
 
     def advance(self, period: float) -> None:
         """Step the supply over ``period`` [s] under the draw now, and hold its pressure."""
-        q = float(self.draws.sum()) if self._fresh else self._draw()
+        q = self._q if self._fresh else self._draw()
         self._fresh = False
         self._hold(self.supply.step(period, q))
 
