@@ -49,7 +49,8 @@ def test_each_rig_has_only_its_own_keys():
         assert not [k for k in bench if k.startswith(LEG_ONLY)]
         assert not [k for k in leg if k.startswith(BENCH_ONLY)]
         shared = set(bench) & set(leg)
-        assert all(k == "description" or k.startswith(("sim.", "controller.", "sensors.", "model."))
+        assert all(k == "description" or k.startswith(("sim.", "controller.", "sensors.", "model.",
+                                                       "supply."))
                    for k in shared)
 
 
@@ -58,7 +59,7 @@ def test_a_leg_runs_scenario_toml_holds_only_the_legs_keys(tmp_path):
                  str(tmp_path / "r"), "--no-rrd", "--quiet"]) == 0
     text = (tmp_path / "r" / "scenario.toml").read_text()
     tables = {line.strip("[]") for line in text.splitlines() if line.startswith("[")}
-    assert tables == {"sim", "controller", "sensors", "model", "hip", "knee", "leg"}
+    assert tables == {"sim", "controller", "sensors", "model", "supply", "hip", "knee", "leg"}
     cfg = load_scenario(str(tmp_path / "r" / "scenario.toml"))  # and it reads back whole
     assert cfg.values == load_scenario("leg-stance", {"sim.duration": 0.05}).values
 

@@ -113,6 +113,25 @@ class SupplyParams:
         return self.line_volume / self.line_bulk_modulus
 
 
+def supply_table() -> str:
+    """The supply's default parameters as a Markdown table (key, meaning, default, unit, source)."""
+    import dataclasses
+
+    rows = ["| key | meaning | default | unit | source |", "|---|---|---|---|---|"]
+    for f in dataclasses.fields(SupplyParams):
+        m = f.metadata
+        rows.append(f"| `supply.{f.name}` | {m['doc']} | {f.default:g} | {m['unit']} | "
+                    f"{m['source']} |")
+    sp = SupplyParams()
+    c = capacitance(sp.set_point, sp)
+    oil = accumulator_oil(sp.set_point, sp.precharge, sp.gas_volume, sp.polytropic_exponent)
+    rows += ["", f"Derived at the set point: accumulator oil {oil * 1e3:.3g} l, "
+             f"capacitance {c:.3g} m^3/Pa, the band's time constant C band / Q_max = "
+             f"{c * sp.regulation_band / sp.pump_flow_limit * 1e3:.3g} ms, the pump's full "
+             f"power p_set Q_max = {sp.set_point * sp.pump_flow_limit / 1e3:.3g} kW."]
+    return "\n".join(rows)
+
+
 class SupplyState(NamedTuple):
     """State of the supply and what it did over the last step."""
 

@@ -39,8 +39,8 @@ then ``<hdu>.Q_s`` [m^3/s], each HDU's draw (`SupplyLink.signal_names`)."""
 class SupplyLink:
     """A `SharedSupply` wired to HDUs of a `Coupling`.
 
-    Built at the start of a run, with the HDUs at rest: their chambers are moved to
-    the rest pressures of the supply's (`_start_at`).
+    Build it at the start of a run, once the HDUs have their initial states (at rest):
+    their chambers are moved to the rest pressures of the supply's (`_start_at`).
 
     Args:
         coupling: The coupling the HDUs are bound into (`legsim.sim.coupling.Coupling`).

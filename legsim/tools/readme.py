@@ -12,6 +12,7 @@ import sys
 from collections.abc import Callable
 
 from legsim.hydraulics.params import parameter_table
+from legsim.hydraulics.supply import supply_table
 from legsim.resources import SOURCE_ROOT, NoCheckoutError, checkout_root
 from legsim.scenario.files import list_scenarios
 
@@ -101,6 +102,7 @@ GENERATORS: dict[str, Callable[[], str]] = {
     "perf": perf_summary,
     "leg": leg_table,
     "sensors": sensor_table,
+    "supply": supply_table,
 }
 
 

@@ -83,7 +83,6 @@ class LegRig(Rig):
         self.hdus = {n: HduActuator(n, p) for n, p in self.params.items()}
         cyl = [bind_cylinder(m, f"{n}_cylinder", self.hdus[n]) for n in HDU_NAMES]
         self.coupling = Coupling(m, d, cyl)
-        self.supply = attach_supply(cfg, self.coupling, [self.hdus[n] for n in HDU_NAMES])
         self.cyl = cyl
         self._bind_names(m)
         self.qadr, self.foot_site = st.qadr, st.foot_site
@@ -107,6 +106,7 @@ class LegRig(Rig):
         self.pulse = carriage_force(cfg)
         self.sensing = LegSensing(cfg, model_of(scene_path()), st.standing_height)
         self._start()
+        self.supply = attach_supply(cfg, self.coupling, [self.hdus[n] for n in HDU_NAMES])
         self.p_lo = {k: p.cavitation_pressure for k, p in self.params.items()}
         self.p_hi = {k: 4.0 * p.supply_pressure for k, p in self.params.items()}
 
