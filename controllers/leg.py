@@ -41,21 +41,41 @@ carrying the weight). With ``preload`` the references are lengthened by that
 much, so the loaded leg stands at the reference posture, as a gravity
 feed-forward would. Only modes that realise a spring (`controllers.base.Mode.spring`) are
 compliant; position control has ``C = 0``.
+
+**The force school** (``Mode.reference = "force"``: ``force``, ``force-impedance``):
+each HDU runs its calibrated force loop on its rod load cell (or its chamber
+pressures) and this controller gives it the desired force of the leg's
+impedance (`controllers.leg_force`): in foot space through ``J(q)^T`` and the
+moment arms at the measured posture, or per cylinder with the mapped
+diagonal gains. The supported weight is compensated by a feedforward of the
+holding forces ``F_d += F_hold`` instead of a preload (the same static
+posture: ``K_c C F_hold = F_hold``); ``force`` alone tracks that feedforward.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
 
-from controllers.base import Controller, HduMeasurement, Mode
+from controllers.base import Controller, ForceReference, HduMeasurement, Mode
+from controllers.leg_force import foot_space_forces
 from controllers.leg_impedance import CylinderImpedance, FootImpedance, map_foot_impedance
 from legsim.hydraulics.params import HduParams
 from legsim.kinematics import leg as lk
 from legsim.kinematics.leg import LegGeometry
 
 HDUS = ("hip", "knee")
+
+
+def preloads(mode: Mode) -> bool:
+    """The mode's leg compensates the supported weight by a reference preload.
+
+    The paper's modes that realise a spring do; the force school's compensate it
+    by a force feedforward instead (`LegController`).
+    """
+    return mode.spring and mode.reference == "position"
 
 
 def leg_preload(impedance: CylinderImpedance, spring: bool,
@@ -132,22 +152,50 @@ class LegController(Controller):
         self.q_ref = q
         self.impedance = map_foot_impedance(geom, q[0], q[1], imp, space)
         self.compliant = mode.spring
+        self.force_school = mode.reference == "force"
+        self.imp, self.foot_ref, self.space = imp, foot_ref, space
+        ff = holding_forces if (self.force_school and holding_forces is not None) else (0, 0)
+        self.feedforward = (float(ff[0]), float(ff[1]))
+        self.F_d = (math.nan, math.nan)  # the force school's per-HDU F_d [N]
+        self._foot_key: tuple[float, float] | None = None
+        self._foot = foot_ref
         self.hdus: tuple[Controller, ...] = tuple(
             mode.build(settings.replace(stiffness=self.impedance.stiffness[i],
                                         damping=self.impedance.damping[i]), models[i], dt)
             for i in range(2)
         )
-        self.cross = self.impedance.cross if self.compliant else np.zeros((2, 2))
-        self.preload = leg_preload(self.impedance, self.compliant, holding_forces)
+        self.cross = self.impedance.cross if preloads(mode) else np.zeros((2, 2))
+        self.preload = leg_preload(self.impedance, preloads(mode), holding_forces)
         self.x_r = self.references(*foot_ref)
 
     def references(self, foot_x: float, foot_z: float) -> tuple[float, float]:
         """Piston references for a foot position, preload included (no coupling) [m]."""
         return piston_references(self.geom, (foot_x, foot_z), self.preload)
 
+    def rest_pistons(self, forces: Sequence[float]) -> tuple[float, float]:
+        """Piston positions at which the leg's law balances cylinder loads ``forces`` [N] [m].
+
+        ``x_r + C (F_ff - F)`` at the reference posture (linearised; the paper's
+        modes have ``F_ff = 0`` and the preload in ``x_r``); ``x_r`` for a mode
+        without a spring.
+        """
+        comp = self.impedance.compliance if self.compliant else np.zeros((2, 2))
+        x = np.asarray(self.x_r) + comp @ (np.asarray(self.feedforward) - np.asarray(forces))
+        return float(x[0]), float(x[1])
+
+    def _force_references(self, reference: Sequence[float]) -> tuple[ForceReference, ...]:
+        ff = self.feedforward
+        return tuple(ForceReference(reference[i], 0.0, ff[i]) for i in range(2))
+
     def reset(self, reference: Sequence[float],
               measurement: Sequence[HduMeasurement]) -> None:
         """Initialise both HDU controllers from the first measurement."""
+        if self.force_school:
+            for c, r, m in zip(self.hdus, self._force_references(reference), measurement,
+                               strict=True):
+                c.reset(r, m)
+            self.F_d = (self.hdus[0].F_d, self.hdus[1].F_d)
+            return
         F = np.array([m.F for m in measurement])
         for i, c in enumerate(self.hdus):
             c.reset(reference[i] - self.cross[i] @ F, measurement[i])
@@ -163,6 +211,8 @@ class LegController(Controller):
         Returns:
             Valve commands ``U_s`` (hip, knee) [V].
         """
+        if self.force_school:
+            return self._update_force(reference, measurement)
         cr = self.cross
         mh, mk = measurement
         r0 = reference[0] - cr[0, 1] * mk.F
@@ -170,3 +220,30 @@ class LegController(Controller):
         self.x_r = (r0, r1)
         h, k = self.hdus
         return h.update(r0, mh), k.update(r1, mk)
+
+    def _foot_of(self, reference: Sequence[float]) -> tuple[float, float]:
+        """The foot reference [m] the piston references (no preload in force modes) put."""
+        key = (reference[0], reference[1])
+        if key != self._foot_key:
+            q = tuple(lk.joint_angle(self.geom, n, x + self.geom.retracted_length(n))
+                      for n, x in zip(HDUS, key, strict=True))
+            self._foot_key, self._foot = key, lk.foot_position(self.geom, *q)
+        return self._foot
+
+    def _update_force(self, reference: Sequence[float],
+                      measurement: Sequence[HduMeasurement]) -> tuple[float, float]:
+        """The force school: each HDU's force loop on the leg impedance's force (module doc)."""
+        mh, mk = measurement
+        self.x_r = (reference[0], reference[1])
+        h, k = self.hdus
+        if self.space == "foot" and self.compliant:
+            f = foot_space_forces(self.geom, self.imp, self._foot_of(reference),
+                                  (mh.x_p, mk.x_p), (mh.v_p, mk.v_p))
+            ff = self.feedforward
+            h.x_D, k.x_D = reference[0], reference[1]
+            u = (h.track(float(f[0]) + ff[0], mh), k.track(float(f[1]) + ff[1], mk))
+        else:
+            rh, rk = self._force_references(reference)
+            u = (h.update(rh, mh), k.update(rk, mk))
+        self.F_d = (h.F_d, k.F_d)
+        return u

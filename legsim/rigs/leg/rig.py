@@ -31,6 +31,7 @@ the leg alone is unloaded (the default of the ``leg-trapdoor`` scenario).
 from __future__ import annotations
 
 import math
+import operator
 
 import mujoco
 import numpy as np
@@ -61,6 +62,13 @@ _BAD_STATE_WARNINGS = tuple(int(w) for w in (
 
 _H0 = 9
 _K0 = _H0 + len(HDU_FIELDS)
+
+_MAY_BE_NAN = ("x_D", "p_L_hat", "F_d")
+"""Per-HDU signals a mode may leave NaN (no displacement law, observer or force loop)."""
+
+_CHECKED = operator.itemgetter(*(i for i, n in enumerate(LEG_SIGNALS)
+                                 if n.rsplit(".", 1)[-1] not in _MAY_BE_NAN))
+"""The signals that must be finite, picked from a row."""
 
 
 class LegRig(Rig):
@@ -103,7 +111,8 @@ class LegRig(Rig):
         self.hold_carriage = s["hold_carriage"]
         self.trapdoor_open = False
         self.pulse = carriage_force(cfg)
-        self.sensing = LegSensing(cfg, model_of(scene_path()), st.standing_height)
+        self.sensing = LegSensing(cfg, model_of(scene_path()), st.standing_height,
+                                  rod_load_cells=self.leg.force_school)
         self._start()
         self.p_lo = {k: p.cavitation_pressure for k, p in self.params.items()}
         self.p_hi = {k: 4.0 * p.supply_pressure for k, p in self.params.items()}
@@ -137,8 +146,7 @@ class LegRig(Rig):
         if self.drop_height > 0.0:
             f_air, _ = holding_forces(self.model, self.data, self.statics, self.q_ref,
                                       loaded=False)
-            comp = self.leg.impedance.compliance if self.leg.compliant else np.zeros((2, 2))
-            x0 = np.asarray(self.x_ref) - comp @ np.asarray(f_air)
+            x0 = self.leg.rest_pistons(f_air)
             q = tuple(lk.joint_angle(geom, n, float(x0[j]) + geom.retracted_length(n))
                       for j, n in enumerate(("hip", "knee")))
             foot_z = lk.foot_position(geom, *q)[1]
@@ -244,9 +252,9 @@ class LegRig(Rig):
             1.0 if fz > CONTACT_FORCE_N else 0.0,
             float(qp[self.qadr[1]]), float(qp[self.qadr[2]]), load,
             xh, vh, leg.x_r[0], ctl_h.x_D, fh, sh.p_1, sh.p_2, sh.p_1 - sh.p_2,
-            ctl_h.p_L_hat, sh.x_v, uh,
+            ctl_h.p_L_hat, sh.x_v, uh, leg.F_d[0],
             xk, vk, leg.x_r[1], ctl_k.x_D, fk, sk.p_1, sk.p_2, sk.p_1 - sk.p_2,
-            ctl_k.p_L_hat, sk.x_v, uk,
+            ctl_k.p_L_hat, sk.x_v, uk, leg.F_d[1],
             mh.x_p, mh.v_p, mh.p_1, mh.p_2, mk.x_p, mk.v_p, mk.p_1, mk.p_2,
         )
 
@@ -258,19 +266,22 @@ class LegRig(Rig):
         qp, qv = d.qpos, d.qvel
         (ah, ak), (dh, dk) = self.qadr[1:], self.dofs
         f = self.foot_force() if d.ncon else (0.0, 0.0)
+        ctrl = d.ctrl
+        rods = (float(ctrl[self.cyl[0].actuator]), float(ctrl[self.cyl[1].actuator]))
         return self.sensing.read(k, (hip, knee), ((sh.p_1, sh.p_2), (sk.p_1, sk.p_2)),
                                  (float(qp[ah]), float(qp[ak])),
-                                 (float(qv[dh]), float(qv[dk])), f)
+                                 (float(qv[dh]), float(qv[dk])), f, rods)
 
     def check(self, t: float, row: tuple[float, ...]) -> None:
-        """See `Rig.check`: finite signals, pressures within physical bounds, no MuJoCo warning.
+        """See `Rig.check`: finite signals (some may be NaN), physical pressures, no warning.
 
         The MuJoCo warning counters are read every 8th sample (8 ms at 1 kHz):
         reading them costs as much as the rest of the check.
         """
-        total = sum(row)
+        total = sum(_CHECKED(row))
         if total != total or total in (math.inf, -math.inf):  # a NaN or inf anywhere
-            check_finite(t, self.signal_names, row)
+            names = _CHECKED(self.signal_names)
+            check_finite(t, names, _CHECKED(row))
         for name, i0 in (("hip", _H0), ("knee", _K0)):
             lo, hi = self.p_lo[name], self.p_hi[name]
             p1, p2 = row[i0 + 5], row[i0 + 6]

@@ -19,6 +19,11 @@ velocity-product torque), so the estimate needs no rail measurement. Each
 HDU's own sensors (`legsim.sensors.suite.HduSensors`) then read the piston
 and the chambers; their load-cell channel is not used (``F`` is this
 estimate).
+
+**The force school** (``rod_load_cells``) closes each HDU's force loop on the
+force the HDU itself puts on its rod, as HyQ's load cells read it: there the
+HDUs' load-cell channel is on (the ``sensors.force_*`` noise and bandwidth)
+and reads the rod force; the load estimate is still computed (``loads``).
 """
 
 from __future__ import annotations
@@ -105,24 +110,29 @@ class LegSensing:
         rail_height: Rail coordinate for the estimator's model [m].
     """
 
-    def __init__(self, cfg: Config, model: mujoco.MjModel, rail_height: float):
+    def __init__(self, cfg: Config, model: mujoco.MjModel, rail_height: float,
+                 rod_load_cells: bool = False):
         rate = cfg["sim.control_rate"]
         dt, n = 1.0 / rate, round(cfg["sim.duration"] * rate) + 1
         seed = cfg["sim.seed"]
-        # the HDUs' F is the estimate below, not a load cell: that channel is switched off
-        hdu = dataclasses.replace(cfg.record("sensors", SensorParams), force_noise=0.0,
-                                  force_bandwidth=0.0)
+        self.rod_load_cells = rod_load_cells
+        hdu = cfg.record("sensors", SensorParams)
+        if not rod_load_cells:
+            # the HDUs' F is the estimate below, not a load cell: that channel is switched off
+            hdu = dataclasses.replace(hdu, force_noise=0.0, force_bandwidth=0.0)
         self.hdus = (HduSensors(hdu, dt, n, sensor_rng(seed, 0)),
                      HduSensors(hdu, dt, n, sensor_rng(seed, 1)))
         self.joints = JointSensors(cfg.record("sensors", LegSensorParams), dt, n,
                                    sensor_rng(seed, 2))
         self.estimator = LoadEstimator(model, rail_height)
         self.loads = (0.0, 0.0)
+        self.foot_force = (0.0, 0.0)
 
     def read(self, k: int, pistons: tuple[tuple[float, float], tuple[float, float]],
              pressures: tuple[tuple[float, float], tuple[float, float]],
              q: tuple[float, float], qd: tuple[float, float],
-             f: tuple[float, float]) -> tuple[HduMeasurement, HduMeasurement]:
+             f: tuple[float, float],
+             rods: tuple[float, float] = (0.0, 0.0)) -> tuple[HduMeasurement, HduMeasurement]:
         """Both HDUs' measurements of sample ``k`` from the true signals.
 
         Args:
@@ -132,8 +142,14 @@ class LegSensing:
             q: True joint angles [rad].
             qd: True joint velocities [rad/s].
             f: True foot force, world x and z [N].
+            rods: True force each HDU puts on its rod [N], positive pressing (read by
+                the rod load cells, ``rod_load_cells``).
+
+        Sets ``foot_force``, the measured foot force (x, z) [N], and ``loads``.
         """
         q_m, qd_m, f_m = self.joints.read(k, q, qd, f)
+        self.foot_force = f_m
         self.loads = loads = self.estimator.loads(q_m, qd_m, f_m)
+        forces = rods if self.rod_load_cells else loads
         return tuple(s.read(k, x, v, F, p1, p2) for s, (x, v), F, (p1, p2)
-                     in zip(self.hdus, pistons, loads, pressures, strict=True))
+                     in zip(self.hdus, pistons, forces, pressures, strict=True))

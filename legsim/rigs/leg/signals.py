@@ -8,13 +8,15 @@ HDU_NAMES = ("hip", "knee")
 CONTACT_FORCE_N = 1.0
 """Ground reaction above which the foot counts as in contact [N]."""
 
-HDU_FIELDS = ("x_p", "v_p", "x_r", "x_D", "F", "p_1", "p_2", "p_L", "p_L_hat", "x_v", "u")
+HDU_FIELDS = ("x_p", "v_p", "x_r", "x_D", "F", "p_1", "p_2", "p_L", "p_L_hat", "x_v", "u",
+              "F_d")
 """Per-HDU signals, prefixed ``hip.`` and ``knee.``: piston position [m] and
 velocity [m/s], reference (coupling included) and desired displacement [m],
 load the controller gets [N] (positive pressing: the quasi-static load estimated from
-the encoders and the foot force sensor, `legsim.rigs.leg.sensing`), chamber and load
-pressures [Pa],
-observed load pressure [Pa] (NaN without an observer), spool [m], command [V]."""
+the encoders and the foot force sensor, `legsim.rigs.leg.sensing`; under the force school,
+the rod load cell's reading), chamber and load pressures [Pa],
+observed load pressure [Pa] (NaN without an observer), spool [m], command [V], desired
+force of the HDU's force loop [N] (the force school; NaN under the paper's modes)."""
 
 MEASURED_FIELDS = ("x_p", "v_p", "p_1", "p_2")
 """Per-HDU readings of its sensors, prefixed ``hip.meas.`` and ``knee.meas.``: piston

@@ -52,4 +52,5 @@ RIG = RigSpec(
                "reference": "leg.foot_offset_x or leg.foot_offset_z (the foot reference)",
                "hdu": "hip.* or knee.*", "load_hdu": "hip.* or knee.*"},
     sensor_profiles=LEG_PROFILES,
+    references=("position", "force"),
 )

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from controllers.leg import leg_preload, piston_references
+from controllers.leg import leg_preload, piston_references, preloads
 from controllers.leg_impedance import CylinderImpedance, FootImpedance, map_foot_impedance
 from controllers.modes import MODES
 from legsim.config.key import ConfigError
@@ -133,7 +133,7 @@ def leg_statics(cfg: Config, model: mujoco.MjModel) -> LegStatics:
     imp = FootImpedance(s["foot_stiffness_x"], s["foot_stiffness_z"], s["foot_damping_x"],
                         s["foot_damping_z"])
     impedance = map_foot_impedance(geom, q_ref[0], q_ref[1], imp, s["impedance_space"])
-    preload = leg_preload(impedance, MODES[cfg["controller.mode"]].spring,
+    preload = leg_preload(impedance, preloads(MODES[cfg["controller.mode"]]),
                           f_hold if s["preload"] else None)
     x_ref = piston_references(geom, foot_ref, preload)
     for j, n in enumerate(HDU_NAMES):
