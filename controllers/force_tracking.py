@@ -30,7 +30,7 @@ from controllers.base import Controller, ForceReference, HduMeasurement, Mode
 from controllers.force import ForceLoop
 from controllers.force_calibration import ForceGains, calibrate
 from controllers.force_settings import ForceSettings
-from controllers.valve_model import spool_for_flow
+from controllers.valve_model import spool_for_flow, total_leakage
 from legsim.hydraulics.params import HduParams
 
 
@@ -72,6 +72,20 @@ class ForceTracking(Controller):
         self.loop.reset()
         self.x_D = math.nan
         self.F_d = reference.force
+
+    def preset_holding(self, m: HduMeasurement) -> None:
+        """Preset the integrator to the command that holds the measured force (bumpless start).
+
+        A centred spool holds no load pressure: the leakage ``C_t p_L`` bleeds it
+        away, so a loop started with an empty integrator first loses force. The
+        integrator starts at the command that passes that leakage flow at the
+        measured ``p_L = F_m / A_p`` on the controller's model, ``x_v(C_t p_L,
+        p_L) / K_axv``.
+        """
+        F = self.measured_force(m)
+        p_l = F / self.model.piston_area
+        self.loop.integral = (spool_for_flow(self.model, total_leakage(self.model) * p_l, p_l)
+                              / self.model.valve_gain)
 
     def track(self, F_d: float, m: HduMeasurement) -> float:
         """One sample of the force loop: desired force ``F_d`` [N] -> command [V]."""

@@ -194,6 +194,7 @@ class LegController(Controller):
             for c, r, m in zip(self.hdus, self._force_references(reference), measurement,
                                strict=True):
                 c.reset(r, m)
+                c.preset_holding(m)  # type: ignore[attr-defined]
             self.F_d = (self.hdus[0].F_d, self.hdus[1].F_d)
             return
         F = np.array([m.F for m in measurement])
