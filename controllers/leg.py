@@ -187,9 +187,13 @@ class LegController(Controller):
         ff = self.feedforward
         return tuple(ForceReference(reference[i], 0.0, ff[i]) for i in range(2))
 
-    def reset(self, reference: Sequence[float],
-              measurement: Sequence[HduMeasurement]) -> None:
-        """Initialise both HDU controllers from the first measurement."""
+    def reset(self, reference: Sequence[float], measurement: Sequence[HduMeasurement],
+              foot_force_z: float = 0.0) -> None:
+        """Initialise both HDU controllers from the first measurement.
+
+        ``foot_force_z``, the measured vertical foot force [N], is not used here
+        (`controllers.leg_switch.SwitchingLegController` switches on it).
+        """
         if self.force_school:
             for c, r, m in zip(self.hdus, self._force_references(reference), measurement,
                                strict=True):
@@ -201,13 +205,14 @@ class LegController(Controller):
         for i, c in enumerate(self.hdus):
             c.reset(reference[i] - self.cross[i] @ F, measurement[i])
 
-    def update(self, reference: Sequence[float],
-               measurement: Sequence[HduMeasurement]) -> tuple[float, float]:
+    def update(self, reference: Sequence[float], measurement: Sequence[HduMeasurement],
+               foot_force_z: float = 0.0) -> tuple[float, float]:
         """One control sample for both HDUs.
 
         Args:
             reference: Piston references without coupling (from `references`) [m].
             measurement: What each HDU's sensors read (hip, knee).
+            foot_force_z: Measured vertical foot force [N] (not used here).
 
         Returns:
             Valve commands ``U_s`` (hip, knee) [V].

@@ -107,6 +107,14 @@ LEG_KEYS: tuple[Key, ...] = (
         "never)", -1.0, 3600.0),
     Key("leg.hold_carriage", True, "", "when the trapdoor opens, clamp the carriage at its "
         "height (a test rig's clamp), so that only the leg is unloaded"),
+    Key("leg.swing_mode", "none", "", "hybrid leg: 'position' runs the position mode while "
+        "the foot is in the air and controller.mode (a force-school mode) on the ground, "
+        "switching on the measured foot force; 'none': controller.mode throughout",
+        choices=("none", "position")),
+    Key("leg.touchdown_force", 30.0, "N", "hybrid leg: measured vertical foot force above "
+        "which the foot is down (switch to controller.mode)", 0.0, 1e5, lo_open=True),
+    Key("leg.liftoff_force", 10.0, "N", "hybrid leg: measured vertical foot force below "
+        "which the foot is up (switch back to position)", 0.0, 1e5),
     *record_keys("sensors", LegSensorParams),
 )
 """Every key of the leg, in the order ``scenario.toml`` lists them."""

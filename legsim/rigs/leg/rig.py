@@ -37,14 +37,12 @@ import mujoco
 import numpy as np
 
 from controllers.base import HduMeasurement
-from controllers.leg import LegController
-from controllers.leg_impedance import FootImpedance
-from controllers.modes import MODES
 from controllers.plant_model import ModelErrors, controller_model
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.kinematics import leg as lk
 from legsim.rigs.leg.analysis import LegAnalysis
+from legsim.rigs.leg.control import leg_controller
 from legsim.rigs.leg.inputs import carriage_force
 from legsim.rigs.leg.model import scene_path
 from legsim.rigs.leg.sensing import LegSensing
@@ -96,15 +94,9 @@ class LegRig(Rig):
         self.foot_ref, self.q_ref = st.foot_ref, st.q_ref
         self.f_hold, self.weight = st.f_hold, st.weight
         s = cfg.section("leg")
-        mode = MODES[cfg["controller.mode"]]
-        imp = FootImpedance(s["foot_stiffness_x"], s["foot_stiffness_z"],
-                            s["foot_damping_x"], s["foot_damping_z"])
         errors = cfg.record("model", ModelErrors)
         self.models = {n: controller_model(p, errors) for n, p in self.params.items()}
-        self.leg = LegController(
-            st.geom, mode, cfg.record("controller", mode.settings),
-            (self.models["hip"], self.models["knee"]), period, self.foot_ref, imp,
-            s["impedance_space"], st.f_hold if s["preload"] else None)
+        self.leg = leg_controller(cfg, st, (self.models["hip"], self.models["knee"]), period)
         self.x_ref = self.leg.references(*self.foot_ref)
         self.drop_height = s["drop_height"]
         self.trapdoor_time = s["trapdoor_time"]
@@ -163,8 +155,9 @@ class LegRig(Rig):
             c.hdu.state = equilibrium_state(p, f0[j] / p.piston_area)
             d.ctrl[c.actuator] = f0[j]
         mujoco.mj_forward(m, d)
-        self.leg.reset(self.x_ref, self._measure(0, self.coupling.piston(self.cyl[0]),
-                                                  self.coupling.piston(self.cyl[1])))
+        meas = self._measure(0, self.coupling.piston(self.cyl[0]),
+                             self.coupling.piston(self.cyl[1]))
+        self.leg.reset(self.x_ref, meas, self.sensing.foot_force[1])
 
     def _standing_rail(self, rail0: float, q: tuple[float, float]) -> float:
         """Rail height at which the touch sensor reads the weight, by secant search [m]."""
@@ -237,7 +230,7 @@ class LegRig(Rig):
         load = float(self.pulse[k])
         d.xfrc_applied[self.carriage, 2] = -load
         leg = self.leg
-        uh, uk = leg.update(self.x_ref, (mh, mk))
+        uh, uk = leg.update(self.x_ref, (mh, mk), self.sensing.foot_force[1])
         um = hh.params.command_max
         hh.u = uh = um if uh > um else (-um if uh < -um else uh)
         um = hk.params.command_max

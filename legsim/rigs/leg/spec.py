@@ -18,10 +18,12 @@ def validate(cfg: Config) -> None:
     Raises:
         legsim.config.key.ConfigError: one line naming the keys.
     """
+    from legsim.rigs.leg.control import check_swing
     from legsim.rigs.leg.model import scene_path
     from legsim.rigs.leg.statics import leg_statics
     from legsim.sim.model import model_of
 
+    check_swing(cfg)
     leg_statics(cfg, model_of(scene_path()))
 
 
