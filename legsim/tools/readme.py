@@ -94,7 +94,15 @@ def perf_summary() -> str:
     return " ".join(parts)
 
 
+def schools() -> str:
+    """The "which school where" table (`legsim.tools.schools_table`)."""
+    from legsim.tools.schools_table import schools_table
+
+    return schools_table(SOURCE_ROOT)
+
+
 GENERATORS: dict[str, Callable[[], str]] = {
+    "schools": schools,
     "params": parameter_table,
     "scenarios": scenario_table,
     "reproduction": reproduction_table,

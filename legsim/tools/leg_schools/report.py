@@ -1,0 +1,169 @@
+"""``docs/leg_schools.md`` from the study's results (`legsim.tools.leg_schools.runs`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from legsim.tools.leg_schools import runs as study
+
+Results = dict[str, dict[str, Any]]
+
+
+def still(o: dict[str, Any]) -> bool:
+    """The leg stood still over the stance window (a completed run)."""
+    return o["status"] == "completed" and o["force_std"] < study.STILL_FRACTION * o["weight"]
+
+
+def _status(o: dict[str, Any]) -> str:
+    return "" if o["status"] == "completed" else f" ({o['status']})"
+
+
+def main_table(res: Results, weight: float) -> list[str]:
+    """The table of every stiffness and school."""
+    lines = ["| foot stiffness [N/m] | school | foot damping [N s/m] | ground std [N] | still "
+             "| drop peak [N] | trapdoor peak hip / knee [m/s] | stalls hip / knee |",
+             "|---|---|---|---|---|---|---|---|"]
+    for k in study.STIFFNESSES_N_PER_M:
+        for school in study.SCHOOLS:
+            td, dr = res[f"trapdoor|{school}|{k:g}"], res[f"drop|{school}|{k:g}"]
+            o = study.overrides(school, k, weight)
+            d = o.get("leg.foot_damping_z")
+            ds = f"{d:.0f}" if d is not None else "300 / 400 (default z / x)"
+            lines.append(
+                f"| {k:.0e} | {school} | {ds} | {td['force_std']:.1f} | "
+                f"{'yes' if still(td) else 'no'} | {dr['peak_force']:.0f}{_status(dr)} | "
+                f"{td['peak_speed'][0]:.2f} / {td['peak_speed'][1]:.2f}{_status(td)} | "
+                f"{td['stalls'][0]} / {td['stalls'][1]} |")
+    return lines
+
+
+def findings(res: Results) -> list[str]:
+    """The prose, generated from the numbers."""
+    ks = study.STIFFNESSES_N_PER_M
+    out = []
+    for school in study.SCHOOLS:
+        st = [k for k in ks if still(res[f"trapdoor|{school}|{k:g}"])]
+        out.append(f"- **{school}** stands still at "
+                   + (", ".join(f"{k:.0e}" for k in st) if st else "none of them") + " N/m.")
+    soft = [k for k in ks if k <= 5e3]
+    good = "force-impedance, enough D"
+    ok = all(still(res[f"trapdoor|{good}|{k:g}"]) for k in soft)
+    out.append(f"- The force school {'stands' if ok else 'does not stand'} still at 5e+03 N/m "
+               "and below with enough damping" + (
+                   ": its outer spring acts through a force loop, so the stiff rubber foot "
+                   "is not inside a position loop's bandwidth (the cause of the paper's "
+                   "bounce, `legsim/rigs/leg/keys.py` FOOT_STIFFNESS_NOTE)." if ok else "."))
+    for k in soft:
+        parts = []
+        for school in study.SCHOOLS:
+            o = res[f"trapdoor|{school}|{k:g}"]
+            parts.append(f"{school} {sum(o['stalls'])}{_status(o)}")
+        out.append(f"- Trapdoor at {k:.0e} N/m, stalls by the one rule: " + "; ".join(parts)
+                   + ".")
+    for k in ks:
+        s, i = res[f"trapdoor|stiffness|{k:g}"], res[f"trapdoor|impedance|{k:g}"]
+        faster = i["peak_speed"][1] > 1.05 * s["peak_speed"][1]
+        if i["status"] == s["status"] == "completed" and faster:
+            why = ("neither stood still before the trapdoor (ground std "
+                   f"{s['force_std']:.0f} / {i['force_std']:.0f} N), so the return starts "
+                   "from the bounce, not from rest" if not (still(s) or still(i))
+                   else "both stood still")
+            out.append(
+                f"- At {k:.0e} N/m the paper's impedance returns *faster* than stiffness "
+                f"alone (knee {i['peak_speed'][1]:.2f} vs {s['peak_speed'][1]:.2f} m/s), "
+                "which contradicts the paper (damping should slow the release); here "
+                f"{why}.")
+    return out
+
+
+def sensitivity_table(res: Results) -> list[str]:
+    """Stance std at `SENSITIVITY_STIFFNESS` under ideal, lab and lab + mismatch."""
+    k = study.SENSITIVITY_STIFFNESS
+    lines = ["| school | ideal std [N] | lab std [N] | lab + mismatch std [N] |",
+             "|---|---|---|---|"]
+    for school in study.SCHOOLS:
+        cells = []
+        for kind in ("trapdoor", "lab", "mismatch"):
+            o = res[f"{kind}|{school}|{k:g}"]
+            cells.append(f"{o['force_std']:.1f}{' still' if still(o) else ''}{_status(o)}")
+        lines.append(f"| {school} | " + " | ".join(cells) + " |")
+    same = [sc for sc in study.SCHOOLS
+            if res[f"lab|{sc}|{k:g}"]["force_std"] == res[f"mismatch|{sc}|{k:g}"]["force_std"]]
+    if same:
+        lines += ["", "The model mismatch leaves " + ", ".join(same) + " bit for bit unchanged "
+                  "(the same std to the last digit)."]
+    return lines
+
+
+def switch_table(res: Results) -> list[str]:
+    """The hybrid switch against no switch on ``leg-switch``."""
+    lines = ["| control on leg-switch | first landing peak [N] | second landing peak [N] "
+             "| stance std 0.6-1.0 s [N] | peak hip / knee [m/s] | stalls | chatter | switches |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, label in (("hybrid", "position in the air, force-impedance on the ground"),
+                        ("force-impedance", "force-impedance throughout"),
+                        ("impedance", "the paper's impedance throughout")):
+        o = res[f"switch|{name}"]
+        e = o["extra"]
+        lines.append(
+            f"| {label}{_status(o)} | {e['first_peak_force']:.0f} | "
+            f"{e['second_peak_force']:.0f} | {e['stance_std_late']:.1f} | "
+            f"{o['peak_speed'][0]:.2f} / {o['peak_speed'][1]:.2f} | {sum(o['stalls'])} | "
+            f"{o['chatter']} | {e['switches'] if name == 'hybrid' else '-'} |")
+    return lines
+
+
+def report(res: Results, weight: float) -> str:
+    """The study as Markdown."""
+    s = study
+    lines = [
+        "# The leg under both schools of compliance",
+        "",
+        "Generated by `python -m legsim.tools.leg_schools`; do not edit.",
+        "",
+        f"Supported weight W = {weight:.1f} N (m = W / g = {weight / s.G:.2f} kg). Physics "
+        f"step {s.TIMESTEP_S:g} s for every run, ideal sensors unless stated. *Still*: the ground "
+        f"force's standard deviation over {s.STANCE_WINDOW_S[0]}-{s.STANCE_WINDOW_S[1]} s of "
+        "`leg-trapdoor` (standing on the ground until its trapdoor opens at 0.3 s: a "
+        f"`leg-stance` without pulses) below {study.STILL_FRACTION:.0%} of W "
+        f"({s.STILL_FRACTION * weight:.1f} N). *Drop peak*: the peak ground force of `leg-drop` "
+        "(0.2 m). *Trapdoor*: the largest piston speed after the ground vanishes (carriage "
+        "clamped) and the stalls by the one rule (`legsim/analysis/stall.py`: above 0.3 of "
+        "the no-load speed, 0.453 m/s on the leg's HDUs, for more than 20 ms). The force "
+        "school's foot damping is a ratio of critical damping on m: "
+        f"{s.LOW_DAMPING_RATIO:g} (*low D*) and {s.ENOUGH_DAMPING_RATIO:g} (*enough D*); its "
+        "gains are the calibrated ones (`controllers/force_calibration.py`), its gravity "
+        "compensation the holding forces as feedforward (`leg.preload`), cylinder space "
+        "(`leg.impedance_space` default). The paper's modes run at the leg's defaults.",
+        "",
+        *main_table(res, weight),
+        "",
+        "## Findings",
+        "",
+        *findings(res),
+        "",
+        "Where the force school stalls with little damping it is not the release itself: the "
+        "light leg, alone in the air, swings on the rendered spring, and with the force loop's "
+        "lag the swing grows until the valves saturate (a stall by the rule 0.1-0.3 s after "
+        "the trapdoor, the run often ending at a stroke end); with enough damping it settles.",
+        "",
+        f"## Sensitivity at {study.SENSITIVITY_STIFFNESS:.0e} N/m",
+        "",
+        "Ground-force std over the stance window under the ideal sensors, the `lab` sensors "
+        "and the lab sensors with the controller's model wrong by "
+        + ", ".join(f"{k} {v:+.0%}" for k, v in study.MISMATCH.items()) + ".",
+        "",
+        *sensitivity_table(res),
+        "",
+        "## The switch (`leg-switch`)",
+        "",
+        "The task: the carriage released with the foot 0.2 m up (swing in the air), landing "
+        "at 5e3 N/m foot stiffness and 400 N s/m damping, standing, then at 1.0 s a 700 N "
+        "upward pull on the carriage for 0.15 s lifts the leg off (lift-off), and it lands "
+        "again. The hybrid runs the position mode in the air and switches to force-impedance "
+        "when the measured foot force exceeds 30 N, back below 10 N. The same task without a "
+        "switch: force-impedance throughout, and the paper's impedance throughout.",
+        "",
+        *switch_table(res),
+    ]
+    return "\n".join(lines) + "\n"
