@@ -15,7 +15,7 @@ from legsim.hydraulics.params import HduParams
 from legsim.rigs.table import RIGS
 from legsim.scenario.files import list_scenarios, load_scenario
 from legsim.scenario.resolve import resolve, with_overrides
-from legsim.scenario.schema import schema
+from legsim.scenario.schema import every_schema, schema
 
 BENCH_ONLY = ("reference.", "load.", "hdu.", "load_hdu.")
 LEG_ONLY = ("hip.", "knee.", "leg.", "sensors.encoder_", "sensors.foot_force_")
@@ -145,7 +145,10 @@ def test_legsim_keys_lists_one_rigs_keys_and_marks_the_rest(capsys):
     assert main(["keys", "--rig", "leg"]) == 0
     lines = capsys.readouterr().out.splitlines()
     names = [line.split(" ", 1)[0] for line in lines]
-    assert set(names) == set(schema("leg", "position"))
+    # every mode the leg runs (the paper's and, since issue 13, the force school's)
+    assert set(names) == {k for (rig, _), keys in every_schema().items() if rig == "leg"
+                          for k in keys}
+    assert set(schema("leg", "position")) < set(names)
     assert "controller.feedforward = True; leg rig: False" in "\n".join(lines)
     assert main(["keys", "load."]) == 0
     assert all("(bench only)" in line for line in capsys.readouterr().out.splitlines())

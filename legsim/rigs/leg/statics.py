@@ -136,8 +136,12 @@ def leg_statics(cfg: Config, model: mujoco.MjModel) -> LegStatics:
     preload = leg_preload(impedance, preloads(MODES[cfg["controller.mode"]]),
                           f_hold if s["preload"] else None)
     x_ref = piston_references(geom, foot_ref, preload)
+    # the force school's feedforward of F_hold moves the unloaded leg as far as a preload
+    mode = MODES[cfg["controller.mode"]]
+    x_weight = piston_references(geom, foot_ref, leg_preload(
+        impedance, mode.spring, f_hold if s["preload"] else None))
     for j, n in enumerate(HDU_NAMES):
-        x, stroke = x_ref[j], cfg[f"{n}.stroke"]
+        x, stroke = x_weight[j], cfg[f"{n}.stroke"]
         if not 0.0 <= x <= stroke:
             raise ConfigError(f"the {n} piston reference {x * 1e3:.1f} mm (preload "
                               f"included) is outside the stroke [0, {stroke * 1e3:g}] mm: "

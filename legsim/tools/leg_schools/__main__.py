@@ -12,7 +12,7 @@ from pathlib import Path
 from legsim.outputs.files import atomic_write_text
 from legsim.resources import docs_output
 from legsim.tools.leg_schools import runs
-from legsim.tools.leg_schools.report import report
+from legsim.tools.leg_schools.report import report, zwidth_bounds
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -30,8 +30,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     t0 = time.perf_counter()
     weight = runs.supported_weight()
     res = runs.run_all(runs.tasks(weight), a.jobs)
-    atomic_write_text(a.out, report(res, weight))
-    data = {"weight_N": weight, "stiffnesses_N_per_m": list(runs.STIFFNESSES_N_PER_M),
+    gains = runs.mapped_gains(weight)
+    atomic_write_text(a.out, report(res, weight, gains, zwidth_bounds(a.out.parent)))
+    data = {"weight_N": weight, "mapped_gains": gains,
+            "stiffnesses_N_per_m": list(runs.STIFFNESSES_N_PER_M),
             "schools": list(runs.SCHOOLS), "still_fraction": runs.STILL_FRACTION,
             "results": res}
     atomic_write_text(a.out.with_suffix(".json"), json.dumps(data, indent=1) + "\n")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from legsim.tools.leg_schools import runs as study
@@ -76,6 +77,43 @@ def findings(res: Results) -> list[str]:
     return out
 
 
+def zwidth_bounds(docs: Path) -> list[tuple[float, str]]:
+    """The bench's force-impedance Z-width: (K [N/m], "stable from D" text) per row.
+
+    From ``docs/compliance.md`` (written by ``python -m legsim.tools.compliance``); []
+    if absent.
+    """
+    from legsim.tools.schools_table import md_table
+
+    path = docs / "compliance.md"
+    if not path.is_file():
+        return []
+    rows = md_table(path.read_text(encoding="utf-8"), "| K [N/m] | force-impedance")
+    return [(float(r[0]), r[1]) for r in rows]
+
+
+def damping_bound(gains: dict[str, dict[str, list[float]]],
+                  bounds: list[tuple[float, str]]) -> list[str]:
+    """Why little damping fails: the mapped cylinder gains against the bench's Z-width."""
+    if not bounds:
+        return []
+    k = study.SENSITIVITY_STIFFNESS
+    lo, ok = gains[f"force-impedance, low D|{k:g}"], gains[f"force-impedance, enough D|{k:g}"]
+    kc = lo["K_c"][0]
+    near = sorted(bounds, key=lambda b: abs(b[0] - kc))[:2]
+    return [
+        "",
+        f"Mapped to the cylinders at {k:.0e} N/m, the hip's spring is K = {kc:.3g} N/m and its "
+        f"damper D = {lo['D_c'][0]:.3g} N s/m with low D, {ok['D_c'][0]:.3g} N s/m with enough "
+        "(knee K = " f"{lo['K_c'][1]:.3g} N/m, D = {lo['D_c'][1]:.3g} / {ok['D_c'][1]:.3g}). "
+        "The bench's Z-width of the force school (`docs/compliance.md`) is stable only above a "
+        "least damping: from D = "
+        + " and ".join(f"{d} N s/m at K = {kb:.3g} N/m" for kb, d in near)
+        + ". The low damping lies below that bound and the enough damping above it: the "
+        "force school's spring needs a damper to stay passive with the force loop's lag (a "
+        "guide, not a proof: the bench HDU and its load mass are not the leg's)."]
+
+
 def sensitivity_table(res: Results) -> list[str]:
     """Stance std at `SENSITIVITY_STIFFNESS` under ideal, lab and lab + mismatch."""
     k = study.SENSITIVITY_STIFFNESS
@@ -113,7 +151,8 @@ def switch_table(res: Results) -> list[str]:
     return lines
 
 
-def report(res: Results, weight: float) -> str:
+def report(res: Results, weight: float, gains: dict[str, dict[str, list[float]]],
+           bounds: list[tuple[float, str]]) -> str:
     """The study as Markdown."""
     s = study
     lines = [
@@ -146,6 +185,7 @@ def report(res: Results, weight: float) -> str:
         "light leg, alone in the air, swings on the rendered spring, and with the force loop's "
         "lag the swing grows until the valves saturate (a stall by the rule 0.1-0.3 s after "
         "the trapdoor, the run often ending at a stroke end); with enough damping it settles.",
+        *damping_bound(gains, bounds),
         "",
         f"## Sensitivity at {study.SENSITIVITY_STIFFNESS:.0e} N/m",
         "",

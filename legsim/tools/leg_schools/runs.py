@@ -124,6 +124,22 @@ def run_all(tasks: dict[str, tuple[str, dict[str, Any], float]],
     return dict(zip(names, results, strict=True))
 
 
+def mapped_gains(weight: float) -> dict[str, dict[str, list[float]]]:
+    """Per ``school|stiffness``: cylinder gains ``K_c,ii`` [N/m], ``D_c,ii`` [N s/m] (hip, knee)."""
+    from legsim.rigs.leg.model import scene_path
+    from legsim.rigs.leg.statics import leg_statics
+    from legsim.scenario.files import load_scenario
+    from legsim.sim.model import model_of
+
+    out = {}
+    for k in STIFFNESSES_N_PER_M:
+        for school in SCHOOLS:
+            o = {n: v for n, v in overrides(school, k, weight).items() if n != "sim.timestep"}
+            imp = leg_statics(load_scenario("leg-trapdoor", o), model_of(scene_path())).impedance
+            out[f"{school}|{k:g}"] = {"K_c": list(imp.stiffness), "D_c": list(imp.damping)}
+    return out
+
+
 def supported_weight() -> float:
     """The leg's supported weight [N] (its statics, at the defaults)."""
     from legsim.rigs.leg.model import scene_path
