@@ -209,6 +209,9 @@ def test_velocity_compensation_passes_the_displaced_flow_at_the_current_drop():
         == pytest.approx(u - c.gains.kp * 1000.0 - c.gains.ki * 1000.0 * DT, rel=1e-6)
 
 
-def test_the_leg_refuses_the_force_modes_until_it_gives_force_references():
-    with pytest.raises(ConfigError, match="force reference"):
-        load_scenario("leg-drop", {"controller.mode": "force-impedance"})
+def test_the_leg_runs_the_force_modes_and_refuses_a_hybrid_of_the_paper():
+    """The leg gives force references now (tests/test_leg_force.py); a hybrid leg switches
+    to a force-school mode only."""
+    assert load_scenario("leg-drop", {"controller.mode": "force-impedance"}).rig == "leg"
+    with pytest.raises(ConfigError, match="swing_mode"):
+        load_scenario("leg-drop", {"leg.swing_mode": "position"})

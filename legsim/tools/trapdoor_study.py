@@ -187,7 +187,32 @@ def report(rows: Sequence[Row], th: dict[str, tuple[float, float, float]]) -> st
             "position-based compliance, fed the reaction of the stiff rubber foot (about "
             "2.1e5 N/m), makes the leg bounce on it at about 100 Hz.",
         ]
+    lines += faster_impedance(ok)
     return "\n".join(lines) + "\n"
+
+
+def faster_impedance(rows: Sequence[Row]) -> list[str]:
+    """Where impedance control returns faster than stiffness control alone, said (issue 13)."""
+    out = []
+    for r in rows:
+        if r.mode != "impedance":
+            continue
+        s = next((x for x in rows if x.mode == "stiffness" and x.stiffness == r.stiffness), None)
+        if s is None:
+            continue
+        faster = [f"{n} {r.peak_speed[i]:.2f} vs {s.peak_speed[i]:.2f} m/s"
+                  for i, n in enumerate(HDUS) if r.peak_speed[i] > 1.05 * s.peak_speed[i]]
+        if not faster:
+            continue
+        state = ("neither stood still before the trapdoor, so each return starts from the "
+                 "bounce, not from rest" if not (r.still or s.still) else "both stood still")
+        out.append(f"At {r.stiffness:.0e} N/m impedance control returns *faster* than "
+                   f"stiffness control alone ({', '.join(faster)}), which contradicts the "
+                   f"paper (its damping slows the release); here {state}.")
+    if out:
+        out = ["", " ".join(out) + " The force school's leg, which stands still there, is "
+               "in `docs/leg_schools.md`."]
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:

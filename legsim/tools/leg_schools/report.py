@@ -63,17 +63,20 @@ def findings(res: Results) -> list[str]:
                    + ".")
     for k in ks:
         s, i = res[f"trapdoor|stiffness|{k:g}"], res[f"trapdoor|impedance|{k:g}"]
-        faster = i["peak_speed"][1] > 1.05 * s["peak_speed"][1]
-        if i["status"] == s["status"] == "completed" and faster:
+        if not i["status"] == s["status"] == "completed":
+            continue
+        faster = [f"{n} {i['peak_speed'][j]:.2f} vs {s['peak_speed'][j]:.2f} m/s"
+                  for j, n in enumerate(("hip", "knee"))
+                  if i["peak_speed"][j] > 1.05 * s["peak_speed"][j]]
+        if faster:
             why = ("neither stood still before the trapdoor (ground std "
                    f"{s['force_std']:.0f} / {i['force_std']:.0f} N), so the return starts "
                    "from the bounce, not from rest" if not (still(s) or still(i))
                    else "both stood still")
             out.append(
                 f"- At {k:.0e} N/m the paper's impedance returns *faster* than stiffness "
-                f"alone (knee {i['peak_speed'][1]:.2f} vs {s['peak_speed'][1]:.2f} m/s), "
-                "which contradicts the paper (damping should slow the release); here "
-                f"{why}.")
+                f"alone ({', '.join(faster)}), which contradicts the paper (damping should "
+                f"slow the release); here {why}.")
     return out
 
 
@@ -101,6 +104,12 @@ def damping_bound(gains: dict[str, dict[str, list[float]]],
     lo, ok = gains[f"force-impedance, low D|{k:g}"], gains[f"force-impedance, enough D|{k:g}"]
     kc = lo["K_c"][0]
     near = sorted(bounds, key=lambda b: abs(b[0] - kc))[:2]
+    ds = [float(d) for _, d in near if d != "none"]
+
+    def side(g: dict[str, list[float]]) -> str:
+        d = g["D_c"][0]
+        return ("below" if ds and d < min(ds) else "above" if ds and d > max(ds)
+                else "within the spread of")
     return [
         "",
         f"Mapped to the cylinders at {k:.0e} N/m, the hip's spring is K = {kc:.3g} N/m and its "
@@ -109,9 +118,10 @@ def damping_bound(gains: dict[str, dict[str, list[float]]],
         "The bench's Z-width of the force school (`docs/compliance.md`) is stable only above a "
         "least damping: from D = "
         + " and ".join(f"{d} N s/m at K = {kb:.3g} N/m" for kb, d in near)
-        + ". The low damping lies below that bound and the enough damping above it: the "
-        "force school's spring needs a damper to stay passive with the force loop's lag (a "
-        "guide, not a proof: the bench HDU and its load mass are not the leg's)."]
+        + f". The low damping lies {side(lo)} that bound and the enough damping "
+        f"{side(ok)} it: the force school's spring needs a damper to stay passive with the "
+        "force loop's lag (a guide, not a proof: the bench HDU and its load mass are not the "
+        "leg's)."]
 
 
 def sensitivity_table(res: Results) -> list[str]:
