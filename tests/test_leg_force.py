@@ -65,19 +65,23 @@ def test_soft_leg_stands_still_under_the_force_school(space):
 def test_force_mode_tracks_the_gravity_feedforward():
     """``force``: F_d is the holding force F_hold; the rod load cell follows it.
 
-    The PI's integrator leaves no static error; the residual is the oil column's
-    response to the leg's small motion, so the mean error over the stance is within
-    1 % of the knee's 1.8 kN holding force.
+    The calibrated PI is a type-1 loop (``k_p k_F`` = 139 1/s on the leg's HDUs), so
+    it leaves no static error: the mean error over the stance is within 0.1 % of the
+    knee's 1.8 kN holding force. What remains is the loop's lag behind the force the
+    standing leg's small motion asks of the oil column; its RMS stays within 1 %.
     """
     st = statics(**{"controller.mode": "force"})
     _, s = run_leg("leg-trapdoor", {"controller.mode": "force", "leg.trapdoor_time": -1.0,
                                     "sim.duration": 0.3})
     w = s["t"] >= 0.05
+    scale = abs(st.f_hold[1])
     for i, n in enumerate(("hip", "knee")):
         assert np.all(s[f"{n}.F_d"] == pytest.approx(st.f_hold[i], rel=1e-12))
-        err = float(np.mean(s[f"{n}.F"][w] - s[f"{n}.F_d"][w]))
-        print(f"{n}: F_hold {st.f_hold[i]:.1f} N, mean tracking error {err:.2f} N")
-        assert abs(err) < 0.01 * abs(st.f_hold[1])
+        e = s[f"{n}.F"][w] - s[f"{n}.F_d"][w]
+        print(f"{n}: F_hold {st.f_hold[i]:.1f} N, mean error {np.mean(e):.2f} N, "
+              f"RMS {np.sqrt(np.mean(e**2)):.2f} N")
+        assert abs(float(np.mean(e))) < 1e-3 * scale
+        assert float(np.sqrt(np.mean(e**2))) < 1e-2 * scale
 
 
 def test_foot_space_desired_force_is_the_jacobian_law_plus_feedforward():

@@ -15,6 +15,11 @@ such a cell reads exactly the force the HDU puts on the rod,
 ``A_p p_L - F_f(v) + F_stop``: the force the coupling applied over the last
 physics step (``data.ctrl`` of the cylinder's actuator).
 
+Under the force school (``controller.mode = force | force-impedance``) the
+HDUs' force loops close on these rod load cells (`legsim.rigs.leg.sensing`);
+the paper's modes get the load estimated from the encoders and the foot force
+sensor. ``leg.swing_mode`` makes the leg hybrid (`legsim.rigs.leg.control`).
+
 **Start.** Standing (``leg.drop_height = 0``): the reference posture, the
 hydraulics at the pressures that hold it with the foot carrying the weight,
 the rail lowered by the rubber's static penetration (found by a secant

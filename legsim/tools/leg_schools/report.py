@@ -135,6 +135,37 @@ def sensitivity_table(res: Results) -> list[str]:
             o = res[f"{kind}|{school}|{k:g}"]
             cells.append(f"{o['force_std']:.1f}{' still' if still(o) else ''}{_status(o)}")
         lines.append(f"| {school} | " + " | ".join(cells) + " |")
+    for sc in study.SCHOOLS:
+        parts = []
+        for space in ("cylinder", "foot"):
+            o = res.get(f"{space}-lab-drop|{sc}|{k:g}")
+            if o is not None:
+                parts.append(
+                    f"in {space} space {o['status']}, largest piston speed in the air before "
+                    f"touchdown {o['extra']['air_peak_speed']:.3f} m/s, peak ground force "
+                    f"{o['peak_force']:.0f} N")
+        novc = res.get(f"novc-lab-drop|{sc}|{k:g}")
+        if len(parts) == 2 and novc is not None:
+            cyl = res[f"cylinder-lab-drop|{sc}|{k:g}"]["extra"]["air_peak_speed"]
+            off = novc["extra"]["air_peak_speed"]
+            plant = res[f"plantv-lab-drop|{sc}|{k:g}"]["extra"]["air_peak_speed"]
+            ideal = res[f"drop|{sc}|{k:g}"]["extra"]["air_peak_speed"]
+            verdict = (
+                f" With ideal sensors the pistons stay below {ideal:.3f} m/s in the air; "
+                f"under the lab sensors without velocity compensation, {off:.3f} m/s, and with "
+                f"it but the plant's velocity instead of the differentiated one, {plant:.3f} "
+                "m/s. "
+                + ("So the swing is the velocity compensation's: it feeds the velocity back "
+                   "positively to cancel the oil's natural velocity feedback, and the lab "
+                   "velocity (the position differentiated, low-passed at 100 Hz, one sample "
+                   "late) lags the light leg's motion in the air enough to make that feedback "
+                   "pump it; on the ground the stiff foot holds the leg still. What it would "
+                   "take: a velocity measured, not differentiated, less compensation in the "
+                   "air, or position control in the air (the hybrid, below)."
+                   if cyl > 10.0 * max(off, ideal, plant)
+                   else "The leg is held in the air either way."))
+            lines += ["", f"{sc}, `leg-drop` under the lab sensors: " + "; ".join(parts)
+                      + "." + verdict]
     same = [sc for sc in study.SCHOOLS
             if res[f"lab|{sc}|{k:g}"]["force_std"] == res[f"mismatch|{sc}|{k:g}"]["force_std"]]
     if same:
@@ -143,15 +174,15 @@ def sensitivity_table(res: Results) -> list[str]:
     return lines
 
 
-def switch_table(res: Results) -> list[str]:
-    """The hybrid switch against no switch on ``leg-switch``."""
+def switch_table(res: Results, kind: str = "switch") -> list[str]:
+    """The hybrid switch against no switch on ``leg-switch`` (``kind``: ideal or lab runs)."""
     lines = ["| control on leg-switch | first landing peak [N] | second landing peak [N] "
              "| stance std 0.6-1.0 s [N] | peak hip / knee [m/s] | stalls | chatter | switches |",
              "|---|---|---|---|---|---|---|---|"]
     for name, label in (("hybrid", "position in the air, force-impedance on the ground"),
                         ("force-impedance", "force-impedance throughout"),
                         ("impedance", "the paper's impedance throughout")):
-        o = res[f"switch|{name}"]
+        o = res[f"{kind}|{name}"]
         e = o["extra"]
         lines.append(
             f"| {label}{_status(o)} | {e['first_peak_force']:.0f} | "
@@ -214,6 +245,12 @@ def report(res: Results, weight: float, gains: dict[str, dict[str, list[float]]]
         "when the measured foot force exceeds 30 N, back below 10 N. The same task without a "
         "switch: force-impedance throughout, and the paper's impedance throughout.",
         "",
+        "Ideal sensors:",
+        "",
         *switch_table(res),
+        "",
+        "Lab sensors:",
+        "",
+        *switch_table(res, "switch-lab"),
     ]
     return "\n".join(lines) + "\n"

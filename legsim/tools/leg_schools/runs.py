@@ -73,6 +73,7 @@ class Outcome:
         stalls: Stall events (hip, knee).
         chatter: Foot chatter episodes.
         extra: Scenario-specific figures.
+        message: Why a run stopped early ("" if it completed).
     """
 
     status: str
@@ -83,6 +84,7 @@ class Outcome:
     stalls: tuple[int, int]
     chatter: int
     extra: dict[str, Any]
+    message: str = ""
 
 
 def run_one(task: tuple[str, dict[str, Any], float]) -> dict[str, Any]:
@@ -100,7 +102,11 @@ def run_one(task: tuple[str, dict[str, Any], float]) -> dict[str, Any]:
     peak = tuple(float(np.max(np.abs(s[f"{n}.v_p"][after]))) if after.any() else math.nan
                  for n in ("hip", "knee"))
     on = np.isfinite(s["hip.F_d"]).astype(int)
+    td = m.get("touchdown_times_s") or [t[-1]]
+    air = t < td[0]
     extra = {"switches": int(np.count_nonzero(np.diff(on))),
+             "air_peak_speed": max(float(np.max(np.abs(s[f"{n}.v_p"][air]))) if air.any()
+                                   else 0.0 for n in ("hip", "knee")),
              "touchdowns": len(m.get("touchdown_times_s", [])),
              "settling_time_s": m.get("settling_time_s", math.nan),
              "first_peak_force": float(np.max(s["foot_force_z"][t < 1.0])),
@@ -111,7 +117,7 @@ def run_one(task: tuple[str, dict[str, Any], float]) -> dict[str, Any]:
     return asdict(Outcome(out.result.status, float(np.std(s["foot_force_z"][w])),
                           float(m["supported_weight_N"]), float(np.max(s["foot_force_z"])),
                           peak, tuple(int(m[f"{n}.stall_events"]) for n in ("hip", "knee")),
-                          int(m["chatter_events"]), extra))
+                          int(m["chatter_events"]), extra, out.result.message))
 
 
 def run_all(tasks: dict[str, tuple[str, dict[str, Any], float]],
@@ -165,9 +171,19 @@ def tasks(weight: float) -> dict[str, tuple[str, dict[str, Any], float]]:
         out[f"mismatch|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
             "leg-trapdoor", {**o, **LAB, **MISMATCH, "leg.trapdoor_time": -1.0,
                              "sim.duration": 0.3}, 0.0)
+        if SCHOOLS[school][1] == ENOUGH_DAMPING_RATIO:
+            for space in ("cylinder", "foot"):
+                out[f"{space}-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                    "leg-drop", {**o, **LAB, "leg.impedance_space": space}, 0.0)
+            out[f"novc-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                "leg-drop", {**o, **LAB, "controller.velocity_compensation": False}, 0.0)
+            out[f"plantv-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                "leg-drop", {**o, **LAB, "sensors.velocity_source": "plant"}, 0.0)
     sw = {"sim.timestep": TIMESTEP_S}
-    out["switch|hybrid"] = ("leg-switch", sw, 0.0)
-    out["switch|force-impedance"] = ("leg-switch", {**sw, "leg.swing_mode": "none"}, 0.0)
-    out["switch|impedance"] = ("leg-switch", {**sw, "leg.swing_mode": "none",
-                                              "controller.mode": "impedance"}, 0.0)
+    for kind, sens in (("switch", {}), ("switch-lab", LAB)):
+        out[f"{kind}|hybrid"] = ("leg-switch", {**sw, **sens}, 0.0)
+        out[f"{kind}|force-impedance"] = ("leg-switch", {**sw, **sens,
+                                                         "leg.swing_mode": "none"}, 0.0)
+        out[f"{kind}|impedance"] = ("leg-switch", {**sw, **sens, "leg.swing_mode": "none",
+                                                   "controller.mode": "impedance"}, 0.0)
     return out
