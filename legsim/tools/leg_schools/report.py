@@ -192,6 +192,26 @@ def switch_table(res: Results, kind: str = "switch") -> list[str]:
     return lines
 
 
+def switch_findings(res: Results) -> list[str]:
+    """The switch against no switch, in words."""
+    out = []
+    for kind, sens in (("switch", "ideal"), ("switch-lab", "lab")):
+        h, f, p = (res[f"{kind}|{n}"] for n in ("hybrid", "force-impedance", "impedance"))
+        he, pe = h["extra"], p["extra"]
+        out.append(
+            f"- {sens} sensors: the hybrid {h['status']}, first landing "
+            f"{he['first_peak_force']:.0f} N against {pe['first_peak_force']:.0f} N for the "
+            f"paper's impedance ({p['status']}), stance std {he['stance_std_late']:.1f} against "
+            f"{pe['stance_std_late']:.1f} N, peak knee speed {h['peak_speed'][1]:.2f} against "
+            f"{p['peak_speed'][1]:.2f} m/s, stalls {sum(h['stalls'])} / {sum(p['stalls'])}; "
+            f"{he['switches']} switches (3 for touchdown, lift-off, touchdown"
+            + ("" if he["switches"] <= 3 else ": the others are the foot bouncing across the "
+               "30 / 10 N thresholds at a landing")
+            + f"). Force-impedance without the switch: {f['status']}"
+            + (f" ({f['message'][:80]})" if f["message"] else "") + ".")
+    return out
+
+
 def report(res: Results, weight: float, gains: dict[str, dict[str, list[float]]],
            bounds: list[tuple[float, str]]) -> str:
     """The study as Markdown."""
@@ -252,5 +272,7 @@ def report(res: Results, weight: float, gains: dict[str, dict[str, list[float]]]
         "Lab sensors:",
         "",
         *switch_table(res, "switch-lab"),
+        "",
+        *switch_findings(res),
     ]
     return "\n".join(lines) + "\n"
