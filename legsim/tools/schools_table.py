@@ -80,7 +80,21 @@ def leg_rows(data: dict) -> list[tuple[str, str, str]]:
 
     soft = 5e3
     sens = " / ".join
-    return [
+    extra = []
+    air = res.get(f"cylinder-lab-drop|{FORCE_LEG}|{soft:g}")
+    novc = res.get(f"novc-lab-drop|{FORCE_LEG}|{soft:g}")
+    if air is not None and novc is not None:
+        extra.append((f"leg: largest piston speed in the air before the drop's touchdown at "
+                      f"{soft:.0e} N/m, lab sensors [m/s]", "not run",
+                      f"{air['extra']['air_peak_speed']:.3f} (without velocity compensation "
+                      f"{novc['extra']['air_peak_speed']:.3f})"))
+    if "switch-lab|hybrid" in res:
+        h, f, p = (res[f"switch-lab|{n}"] for n in ("hybrid", "force-impedance", "impedance"))
+        extra.append(("leg: `leg-switch` (drop, lift-off, landing) under the lab sensors",
+                      f"impedance throughout: {p['status']}",
+                      f"throughout: {f['status']}; hybrid (position in the air): "
+                      f"{h['status']}, stance std {h['extra']['stance_std_late']:.1f} N"))
+    rows = [
         (f"leg: stands still (of {', '.join(f'{k:.0e}' for k in ks)} N/m; std < "
          f"{frac:.0%} W)", still(PAPER_LEG), still(FORCE_LEG)),
         ("leg: drop peak ground force at " + " / ".join(f"{k:.0e}" for k in ks) + " N/m [N]",
@@ -94,6 +108,7 @@ def leg_rows(data: dict) -> list[tuple[str, str, str]]:
          sens(f"{res[f'{kd}|{FORCE_LEG}|{soft:g}']['force_std']:.1f}"
               for kd in ("trapdoor", "lab", "mismatch"))),
     ]
+    return rows + extra
 
 
 def schools_table(root: Path) -> str:
