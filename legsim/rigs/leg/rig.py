@@ -15,6 +15,11 @@ such a cell reads exactly the force the HDU puts on the rod,
 ``A_p p_L - F_f(v) + F_stop``: the force the coupling applied over the last
 physics step (``data.ctrl`` of the cylinder's actuator).
 
+Under the force school (``controller.mode = force | force-impedance``) the
+HDUs' force loops close on these rod load cells (`legsim.rigs.leg.sensing`);
+the paper's modes get the load estimated from the encoders and the foot force
+sensor. ``leg.swing_mode`` makes the leg hybrid (`legsim.rigs.leg.control`).
+
 **Start.** Standing (``leg.drop_height = 0``): the reference posture, the
 hydraulics at the pressures that hold it with the foot carrying the weight,
 the rail lowered by the rubber's static penetration (found by a secant
@@ -31,19 +36,18 @@ the leg alone is unloaded (the default of the ``leg-trapdoor`` scenario).
 from __future__ import annotations
 
 import math
+import operator
 
 import mujoco
 import numpy as np
 
 from controllers.base import HduMeasurement
-from controllers.leg import LegController
-from controllers.leg_impedance import FootImpedance
-from controllers.modes import MODES
 from controllers.plant_model import ModelErrors, controller_model
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.kinematics import leg as lk
 from legsim.rigs.leg.analysis import LegAnalysis
+from legsim.rigs.leg.control import leg_controller
 from legsim.rigs.leg.inputs import carriage_force
 from legsim.rigs.leg.model import scene_path
 from legsim.rigs.leg.sensing import LegSensing
@@ -62,6 +66,13 @@ _BAD_STATE_WARNINGS = tuple(int(w) for w in (
 
 _H0 = 9
 _K0 = _H0 + len(HDU_FIELDS)
+
+_MAY_BE_NAN = ("x_D", "p_L_hat", "F_d")
+"""Per-HDU signals a mode may leave NaN (no displacement law, observer or force loop)."""
+
+_CHECKED = operator.itemgetter(*(i for i, n in enumerate(LEG_SIGNALS)
+                                 if n.rsplit(".", 1)[-1] not in _MAY_BE_NAN))
+"""The signals that must be finite, picked from a row."""
 
 
 class LegRig(Rig):
@@ -89,22 +100,17 @@ class LegRig(Rig):
         self.foot_ref, self.q_ref = st.foot_ref, st.q_ref
         self.f_hold, self.weight = st.f_hold, st.weight
         s = cfg.section("leg")
-        mode = MODES[cfg["controller.mode"]]
-        imp = FootImpedance(s["foot_stiffness_x"], s["foot_stiffness_z"],
-                            s["foot_damping_x"], s["foot_damping_z"])
         errors = cfg.record("model", ModelErrors)
         self.models = {n: controller_model(p, errors) for n, p in self.params.items()}
-        self.leg = LegController(
-            st.geom, mode, cfg.record("controller", mode.settings),
-            (self.models["hip"], self.models["knee"]), period, self.foot_ref, imp,
-            s["impedance_space"], st.f_hold if s["preload"] else None)
+        self.leg = leg_controller(cfg, st, (self.models["hip"], self.models["knee"]), period)
         self.x_ref = self.leg.references(*self.foot_ref)
         self.drop_height = s["drop_height"]
         self.trapdoor_time = s["trapdoor_time"]
         self.hold_carriage = s["hold_carriage"]
         self.trapdoor_open = False
         self.pulse = carriage_force(cfg)
-        self.sensing = LegSensing(cfg, model_of(scene_path()), st.standing_height)
+        self.sensing = LegSensing(cfg, model_of(scene_path()), st.standing_height,
+                                  rod_load_cells=self.leg.force_school)
         self._start()
         self.supply = attach_supply(cfg, self.coupling, [self.hdus[n] for n in HDU_NAMES])
         self.p_lo = {k: p.cavitation_pressure for k, p in self.params.items()}
@@ -139,8 +145,7 @@ class LegRig(Rig):
         if self.drop_height > 0.0:
             f_air, _ = holding_forces(self.model, self.data, self.statics, self.q_ref,
                                       loaded=False)
-            comp = self.leg.impedance.compliance if self.leg.compliant else np.zeros((2, 2))
-            x0 = np.asarray(self.x_ref) - comp @ np.asarray(f_air)
+            x0 = self.leg.rest_pistons(f_air)
             q = tuple(lk.joint_angle(geom, n, float(x0[j]) + geom.retracted_length(n))
                       for j, n in enumerate(("hip", "knee")))
             foot_z = lk.foot_position(geom, *q)[1]
@@ -157,8 +162,9 @@ class LegRig(Rig):
             c.hdu.state = equilibrium_state(p, f0[j] / p.piston_area)
             d.ctrl[c.actuator] = f0[j]
         mujoco.mj_forward(m, d)
-        self.leg.reset(self.x_ref, self._measure(0, self.coupling.piston(self.cyl[0]),
-                                                  self.coupling.piston(self.cyl[1])))
+        meas = self._measure(0, self.coupling.piston(self.cyl[0]),
+                             self.coupling.piston(self.cyl[1]))
+        self.leg.reset(self.x_ref, meas, self.sensing.foot_force[1])
 
     def _standing_rail(self, rail0: float, q: tuple[float, float]) -> float:
         """Rail height at which the touch sensor reads the weight, by secant search [m]."""
@@ -231,7 +237,7 @@ class LegRig(Rig):
         load = float(self.pulse[k])
         d.xfrc_applied[self.carriage, 2] = -load
         leg = self.leg
-        uh, uk = leg.update(self.x_ref, (mh, mk))
+        uh, uk = leg.update(self.x_ref, (mh, mk), self.sensing.foot_force[1])
         um = hh.params.command_max
         hh.u = uh = um if uh > um else (-um if uh < -um else uh)
         um = hk.params.command_max
@@ -246,9 +252,9 @@ class LegRig(Rig):
             1.0 if fz > CONTACT_FORCE_N else 0.0,
             float(qp[self.qadr[1]]), float(qp[self.qadr[2]]), load,
             xh, vh, leg.x_r[0], ctl_h.x_D, fh, sh.p_1, sh.p_2, sh.p_1 - sh.p_2,
-            ctl_h.p_L_hat, sh.x_v, uh,
+            ctl_h.p_L_hat, sh.x_v, uh, leg.F_d[0],
             xk, vk, leg.x_r[1], ctl_k.x_D, fk, sk.p_1, sk.p_2, sk.p_1 - sk.p_2,
-            ctl_k.p_L_hat, sk.x_v, uk,
+            ctl_k.p_L_hat, sk.x_v, uk, leg.F_d[1],
             mh.x_p, mh.v_p, mh.p_1, mh.p_2, mk.x_p, mk.v_p, mk.p_1, mk.p_2,
         )
 
@@ -260,19 +266,22 @@ class LegRig(Rig):
         qp, qv = d.qpos, d.qvel
         (ah, ak), (dh, dk) = self.qadr[1:], self.dofs
         f = self.foot_force() if d.ncon else (0.0, 0.0)
+        ctrl = d.ctrl
+        rods = (float(ctrl[self.cyl[0].actuator]), float(ctrl[self.cyl[1].actuator]))
         return self.sensing.read(k, (hip, knee), ((sh.p_1, sh.p_2), (sk.p_1, sk.p_2)),
                                  (float(qp[ah]), float(qp[ak])),
-                                 (float(qv[dh]), float(qv[dk])), f)
+                                 (float(qv[dh]), float(qv[dk])), f, rods)
 
     def check(self, t: float, row: tuple[float, ...]) -> None:
-        """See `Rig.check`: finite signals, pressures within physical bounds, no MuJoCo warning.
+        """See `Rig.check`: finite signals (some may be NaN), physical pressures, no warning.
 
         The MuJoCo warning counters are read every 8th sample (8 ms at 1 kHz):
         reading them costs as much as the rest of the check.
         """
-        total = sum(row)
+        total = sum(_CHECKED(row))
         if total != total or total in (math.inf, -math.inf):  # a NaN or inf anywhere
-            check_finite(t, self.signal_names, row)
+            names = _CHECKED(self.signal_names)
+            check_finite(t, names, _CHECKED(row))
         for name, i0 in (("hip", _H0), ("knee", _K0)):
             lo, hi = self.p_lo[name], self.p_hi[name]
             p1, p2 = row[i0 + 5], row[i0 + 6]
