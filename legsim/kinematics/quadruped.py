@@ -1,0 +1,150 @@
+"""Kinematics of one quadruped leg: the planar leg on an abduction (HAA) joint (no MuJoCo).
+
+Each leg is described in its **canonical frame** (``models/hydraulic_quadruped``):
+origin on the abduction axis, x along the leg model's forward, y outward,
+z up. The trunk frame is the canonical frame with its axes' signs
+``sign = (s_x, s_y, 1)`` (`QuadLeg.sign`; hind legs s_x = -1, right legs
+s_y = -1) about the leg's abduction point ``hip`` [m]::
+
+    p_trunk = hip + sign * p_canonical          (element-wise)
+
+The abduction angle ``a`` turns the leg about canonical +x (positive: foot
+outward). The leg plane lies ``d`` outward of the axis; in it the planar leg
+(`legsim.kinematics.leg`) puts the foot at ``(x, z)(q_hip, q_knee)``::
+
+    p = R_x(a) (x, d, z)
+
+The abduction cylinder runs from a base pin ``b`` fixed on the trunk to a rod
+pin ``r`` on the hip link, both in the canonical y-z plane:
+``L(a) = |b - R_x(a) r|``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from legsim.kinematics import leg as lk
+from legsim.kinematics.leg import LegGeometry
+
+
+@dataclass(frozen=True)
+class QuadLeg:
+    """One leg of the quadruped.
+
+    Attributes:
+        name: ``FL``, ``FR``, ``HL`` or ``HR``.
+        planar: The planar leg's geometry (hip and knee, their cylinders).
+        hip: Abduction point in the trunk frame [m], shape (3,).
+        sign: Canonical -> trunk axis signs, shape (3,).
+        plane_offset: Leg plane outward of the abduction axis [m].
+        haa_rod: Abduction rod pin (y, z) on the hip link at a = 0 [m].
+        haa_base: Abduction base pin (y, z) on the trunk [m].
+        haa_retracted_length: Abduction cylinder length at piston 0 [m].
+        haa_stroke: Abduction cylinder stroke [m].
+        haa_range: Abduction range (lower, upper) [rad].
+    """
+
+    name: str
+    planar: LegGeometry
+    hip: np.ndarray
+    sign: np.ndarray
+    plane_offset: float
+    haa_rod: tuple[float, float]
+    haa_base: tuple[float, float]
+    haa_retracted_length: float
+    haa_stroke: float
+    haa_range: tuple[float, float]
+
+
+def _rx(a: float, y: float, z: float) -> tuple[float, float]:
+    c, s = math.cos(a), math.sin(a)
+    return c * y - s * z, s * y + c * z
+
+
+def foot_position(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
+    """Foot centre in the canonical frame [m], shape (3,), for (HAA, hip, knee) [rad]."""
+    x, z = lk.foot_position(leg.planar, q[1], q[2])
+    y2, z2 = _rx(q[0], leg.plane_offset, z)
+    return np.array([x, y2, z2])
+
+
+def foot_jacobian(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
+    """``d p / d (a, q_hip, q_knee)`` in the canonical frame [m/rad], shape (3, 3)."""
+    a = q[0]
+    x, z = lk.foot_position(leg.planar, q[1], q[2])
+    jp = lk.foot_jacobian(leg.planar, q[1], q[2])
+    c, s = math.cos(a), math.sin(a)
+    d = leg.plane_offset
+    jac = np.empty((3, 3))
+    jac[:, 0] = (0.0, -s * d - c * z, c * d - s * z)
+    for j in (1, 2):
+        dx, dz = jp[0, j - 1], jp[1, j - 1]
+        jac[:, j] = (dx, -s * dz, c * dz)
+    return jac
+
+
+def foot_ik(leg: QuadLeg, p: np.ndarray) -> tuple[float, float, float]:
+    """(HAA, hip, knee) [rad] that put the foot at canonical ``p`` [m].
+
+    Raises:
+        ValueError: the point is out of the leg's reach.
+    """
+    x, y, z = float(p[0]), float(p[1]), float(p[2])
+    d = leg.plane_offset
+    r2 = y * y + z * z - d * d
+    if r2 <= 0.0:
+        raise ValueError(f"foot point ({x:.3f}, {y:.3f}, {z:.3f}) m is inside the leg plane "
+                         f"offset {d:.4f} m of the abduction axis")
+    zl = -math.sqrt(r2)
+    a = math.atan2(z, y) - math.atan2(zl, d)
+    a = (a + math.pi) % (2.0 * math.pi) - math.pi
+    qh, qk = lk.foot_ik(leg.planar, x, zl)
+    return a, qh, qk
+
+
+def haa_length(leg: QuadLeg, a: float) -> float:
+    """Abduction cylinder pin-to-pin length [m] at HAA angle ``a`` [rad]."""
+    ry, rz = _rx(a, *leg.haa_rod)
+    return math.hypot(leg.haa_base[0] - ry, leg.haa_base[1] - rz)
+
+
+def haa_moment_arm(leg: QuadLeg, a: float) -> float:
+    """``dL/da`` of the abduction cylinder [m]."""
+    ry, rz = _rx(a, *leg.haa_rod)
+    dy, dz = leg.haa_base[0] - ry, leg.haa_base[1] - rz
+    # d(R r)/da = (-(R r)_z, (R r)_y)
+    return -(dy * -rz + dz * ry) / math.hypot(dy, dz)
+
+
+def piston_positions(leg: QuadLeg, q: tuple[float, float, float]) -> tuple[float, float, float]:
+    """Piston positions (HAA, hip, knee) [m] of a posture."""
+    return (haa_length(leg, q[0]) - leg.haa_retracted_length,
+            lk.piston_position(leg.planar, "hip", q[1]),
+            lk.piston_position(leg.planar, "knee", q[2]))
+
+
+def moment_arms(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
+    """Moment arms ``dL_j/dq_j`` (HAA, hip, knee) [m], shape (3,)."""
+    return np.array([haa_moment_arm(leg, q[0]), lk.moment_arm(leg.planar, "hip", q[1]),
+                     lk.moment_arm(leg.planar, "knee", q[2])])
+
+
+def cylinder_jacobian(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
+    """``J_c = d p / d (L_haa, L_hip, L_knee) = J diag(1/r)``, canonical frame, (3, 3) [-]."""
+    return foot_jacobian(leg, q) / moment_arms(leg, q)[None, :]
+
+
+def joint_angles_from_pistons(leg: QuadLeg, x: tuple[float, float, float]) -> tuple[float, ...]:
+    """(HAA, hip, knee) [rad] from piston positions [m] (what the encoders imply).
+
+    HAA by a few Newton steps on `haa_length` from mid-range.
+    """
+    target = x[0] + leg.haa_retracted_length
+    a = 0.5 * (leg.haa_range[0] + leg.haa_range[1])
+    for _ in range(6):
+        a -= (haa_length(leg, a) - target) / haa_moment_arm(leg, a)
+    return (a, lk.joint_angle(leg.planar, "hip", x[1] + leg.planar.retracted_length("hip")),
+            lk.joint_angle(leg.planar, "knee", x[2] + leg.planar.retracted_length("knee")))
