@@ -9,10 +9,12 @@ from __future__ import annotations
 
 from legsim.rigs.bench import spec as bench
 from legsim.rigs.leg import spec as leg
+from legsim.rigs.quadruped import spec as quadruped
 from legsim.rigs.spec import RigSpec
 
 RIGS: dict[str, RigSpec] = {
     "bench": bench.RIG,
     "leg": leg.RIG,
+    "quadruped": quadruped.RIG,
 }
 """Every rig, by its ``sim.model`` name."""

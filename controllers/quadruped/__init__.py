@@ -1,0 +1,1 @@
+"""The quadruped's whole-body layer above its twelve HDU controllers (see `whole_body`)."""

@@ -1,0 +1,55 @@
+"""A trunk wrench distributed over the stance feet (virtual model control), pure functions.
+
+With the stance feet at ``r_i`` from the trunk's centre of mass (level frame)
+and ground forces ``f_i`` on them, the wrench on the trunk is ``G f`` with the
+grasp matrix (6 x 3n)::
+
+    G = [[ I_3      ...  I_3     ],
+         [ [r_1]x   ...  [r_n]x  ]]
+
+The distribution is the least-norm solution ``f = G^+ W`` (the pseudo-inverse:
+exact when the wrench is reachable, least squares otherwise, as about the
+diagonal of a trot's two stance feet), then made friction-cone sane: each
+normal force at least ``f_min``, each tangential force scaled into
+``mu f_z``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def skew(r: np.ndarray) -> np.ndarray:
+    """``[r]x``, the cross-product matrix of a 3-vector, (3, 3)."""
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def grasp_matrix(feet: np.ndarray) -> np.ndarray:
+    """``G`` (6, 3n) of the feet ``feet`` (n, 3) [m] relative to the centre of mass."""
+    n = feet.shape[0]
+    g = np.zeros((6, 3 * n))
+    for i in range(n):
+        g[:3, 3 * i:3 * i + 3] = np.eye(3)
+        g[3:, 3 * i:3 * i + 3] = skew(feet[i])
+    return g
+
+
+def distribute(wrench: np.ndarray, feet: np.ndarray, mu: float, f_min: float) -> np.ndarray:
+    """Ground forces (n, 3) [N] on the feet that best give ``wrench`` (force, moment) [N, N m].
+
+    Args:
+        wrench: Desired force and moment on the trunk, level frame, shape (6,).
+        feet: Stance feet relative to the centre of mass, level frame (n, 3) [m].
+        mu: Friction coefficient the distribution respects [-].
+        f_min: Smallest normal force of a stance foot [N].
+    """
+    n = feet.shape[0]
+    if n == 0:
+        return np.zeros((0, 3))
+    f = (np.linalg.pinv(grasp_matrix(feet)) @ wrench).reshape(n, 3)
+    f[:, 2] = np.maximum(f[:, 2], f_min)
+    t = np.hypot(f[:, 0], f[:, 1])
+    lim = mu * f[:, 2]
+    over = t > lim
+    f[over, :2] *= (lim[over] / t[over])[:, None]
+    return f

@@ -1,0 +1,251 @@
+"""The quadruped's whole-body layer: trunk posture by a virtual model, stance and a trot.
+
+Each control sample, from what the robot measures (`BodyMeasurement`: the
+IMU's orientation and rate, the joint angles and velocities, the foot force
+sensors), in the **level frame** (the trunk frame turned back by its roll
+and pitch: z up, x along the heading):
+
+1. **Estimate** the trunk height above the feet in contact (``h = r_foot -
+   mean p_z``) and its velocity from the stance legs' kinematics
+   (``v = -omega x p - R_rp J q'``, averaged, low-passed at
+   ``velocity_filter``).
+2. **Gait**: standing, every foot in stance; trot, `controllers.quadruped.gait`.
+3. **Virtual model**: the trunk wrench ``W = (F, M)``, with ``F_z = m g +
+   k_z (h_d - h) - d_z v_z``, ``F_xy = d_xy m (v_des - v)``, roll and pitch
+   ``M = -k_att angle - d_att omega``, yaw ``-d_yaw omega_z``; distributed over
+   the stance feet in contact (or over all stance feet while none touches)
+   by `controllers.quadruped.force_distribution.distribute`.
+4. **Foot references**: stance, the touchdown point sliding back at the
+   desired speed, at ground height ``-(h_d - r_foot)``; swing, the gait's
+   trajectory to the Raibert target. Expressed in the trunk frame
+   (``R_rp^T p``), so that a tilted trunk finds its stance feet where a level
+   one would have them: the foot springs right the trunk.
+5. Each leg's reference point and ground force go to `QuadJoints`
+   (inverse kinematics, the force as each HDU's feedforward load).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from controllers.quadruped import gait
+from controllers.quadruped.force_distribution import distribute
+from legsim.kinematics import quadruped as qk
+from legsim.kinematics.quadruped import QuadLeg
+
+G = 9.81
+
+
+@dataclass(frozen=True)
+class WholeBodySettings:
+    """The whole-body layer's settings, SI units (the ``quad.*`` keys).
+
+    Attributes:
+        mass: Robot mass the virtual model supports [kg].
+        height: Trunk height reference, trunk origin above the ground [m].
+        foot_radius: Foot sphere radius [m].
+        gait: ``"stand"`` or ``"trot"``.
+        period: Trot cycle [s].
+        duty: Stance fraction of the cycle [-].
+        swing_height: Swing foot lift [m].
+        raibert_gain: ``k`` of the foot placement [s].
+        speed: Forward speed reference after ``speed_time`` [m/s].
+        speed_time: Time the forward speed starts [s].
+        speed_ramp: Time to reach it [s].
+        k_z: Height stiffness of the virtual model [N/m].
+        d_z: Height damping [N s/m].
+        k_att: Roll and pitch stiffness [N m/rad].
+        d_att: Roll and pitch damping [N m s/rad].
+        d_xy: Horizontal velocity gain (times the mass) [1/s].
+        d_yaw: Yaw rate damping [N m s/rad].
+        mu: Friction coefficient the distribution respects [-].
+        f_min: Smallest normal force of a stance foot [N].
+        velocity_filter: Cut-off of the velocity estimate's low-pass [Hz].
+        contact_force: Normal force above which a foot is in contact [N].
+    """
+
+    mass: float
+    height: float
+    foot_radius: float
+    gait: str = "stand"
+    period: float = 0.5
+    duty: float = 0.6
+    swing_height: float = 0.08
+    raibert_gain: float = 0.05
+    speed: float = 0.0
+    speed_time: float = 0.0
+    speed_ramp: float = 1.0
+    k_z: float = 2e4
+    d_z: float = 2e3
+    k_att: float = 2e3
+    d_att: float = 200.0
+    d_xy: float = 4.0
+    d_yaw: float = 100.0
+    mu: float = 0.5
+    f_min: float = 10.0
+    velocity_filter: float = 10.0
+    contact_force: float = 20.0
+
+
+@dataclass(frozen=True, slots=True)
+class BodyMeasurement:
+    """What the whole-body layer reads at a sample.
+
+    Attributes:
+        quat: IMU orientation of the trunk (w, x, y, z).
+        gyro: IMU angular velocity, trunk frame [rad/s], (3,).
+        q: Joint angles per leg (4, 3) [rad] (HAA, hip, knee).
+        qd: Joint velocities (4, 3) [rad/s].
+        foot_force: Ground force on each foot, world frame (4, 3) [N].
+    """
+
+    quat: np.ndarray
+    gyro: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    foot_force: np.ndarray
+
+
+def _rot_rp(roll: float, pitch: float) -> np.ndarray:
+    """``R_rp = R_y(pitch) R_x(roll)``: trunk -> level frame."""
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    return np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+
+
+class WholeBody:
+    """Trunk posture, stance and trot above `controllers.quadruped.joints.QuadJoints`.
+
+    Args:
+        legs: The four legs.
+        s: Settings.
+        dt: Control period [s].
+
+    Attributes (the last sample's, for the recording):
+        stance: Desired stance per leg (4,).
+        contact: Contact per foot (4,).
+        f_des: Desired ground forces, level frame (4, 3) [N].
+        p_ref: Foot reference points, level frame (4, 3) [m].
+        height: Height estimate [m].
+        velocity: Velocity estimate, level frame (3,) [m/s].
+        v_des: Forward speed reference [m/s].
+        rpy: Roll, pitch, yaw from the IMU [rad].
+    """
+
+    def __init__(self, legs: tuple[QuadLeg, ...], s: WholeBodySettings, dt: float):
+        self.legs, self.s, self.dt = legs, s, dt
+        home = (0.0, 0.9, -1.8)
+        self.nominal = np.array([leg.hip + leg.sign * qk.foot_position(leg, home) for leg in legs])
+        self.ground_z = -(s.height - s.foot_radius)
+        self.nominal[:, 2] = self.ground_z
+        self.stance = np.ones(4, bool)
+        self.contact = np.ones(4, bool)
+        self.f_des = np.zeros((4, 3))
+        self.p_ref = self.nominal.copy()
+        self._p_td = self.nominal.copy()
+        self._p_lo = self.nominal.copy()
+        self._t_td = np.zeros(4)
+        self.q_ref = [home] * 4
+        self.height = s.height
+        self.velocity = np.zeros(3)
+        self.v_des = 0.0
+        self.rpy = (0.0, 0.0, 0.0)
+        self._a_v = 1.0 - math.exp(-2.0 * math.pi * s.velocity_filter * dt)
+        self._yaw0: float | None = None
+
+    def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray) -> None:
+        c = self.contact
+        if not c.any():
+            return
+        self.height = float(self.s.foot_radius - np.mean(feet_h[c, 2]))
+        w = rrp @ m.gyro
+        vs = []
+        for i in np.nonzero(c)[0]:
+            leg = self.legs[i]
+            v_c = qk.foot_jacobian(leg, tuple(m.q[i])) @ m.qd[i]
+            vs.append(-np.cross(w, feet_h[i]) - rrp @ (leg.sign * v_c))
+        v = np.mean(vs, axis=0)
+        self.velocity += self._a_v * (v - self.velocity)
+
+    def _wrench(self, rrp: np.ndarray, gyro: np.ndarray) -> np.ndarray:
+        s = self.s
+        roll, pitch, yaw = self.rpy
+        w = rrp @ gyro
+        v = self.velocity
+        f = np.array([s.d_xy * s.mass * (self.v_des - v[0]), -s.d_xy * s.mass * v[1],
+                      s.mass * G + s.k_z * (s.height - self.height) - s.d_z * v[2]])
+        mom = np.array([-s.k_att * roll - s.d_att * w[0], -s.k_att * pitch - s.d_att * w[1],
+                        -s.d_yaw * w[2]])
+        return np.concatenate([f, mom])
+
+    def _gait(self, t: float) -> None:
+        s = self.s
+        if s.gait != "trot":
+            return
+        t_st = s.duty * s.period
+        vd = np.array([self.v_des, 0.0, 0.0])
+        for i, ph in enumerate(gait.phases(t, s.period)):
+            st = gait.in_stance(ph, s.duty)
+            if st and not self.stance[i]:  # touchdown (planned)
+                self._p_td[i] = self.p_ref[i]
+                self._p_td[i, 2] = self.ground_z
+                self._t_td[i] = t
+            elif self.stance[i] and not st:  # lift-off
+                self._p_lo[i] = self.p_ref[i]
+            self.stance[i] = st
+            if st:
+                p = self._p_td[i].copy()
+                p[0] -= self.v_des * (t - self._t_td[i])
+            else:
+                tgt = self.nominal[i].copy()
+                tgt[:2] = gait.raibert_target(self.nominal[i], self.velocity, vd, t_st,
+                                              s.raibert_gain)
+                p = gait.swing_point(self._p_lo[i], tgt, gait.swing_progress(ph, s.duty),
+                                     self.ground_z, s.swing_height)
+            self.p_ref[i] = p
+
+    def update(self, t: float, m: BodyMeasurement) -> tuple[np.ndarray, np.ndarray]:
+        """One sample: joint references (4, 3) [rad] and ground forces (4, 3) [N], per leg.
+
+        The ground forces are in each leg's canonical frame (what `QuadJoints` maps).
+        """
+        s = self.s
+        self.rpy = roll, pitch, yaw = gait.rpy_from_quat(m.quat)
+        if self._yaw0 is None:
+            self._yaw0 = yaw
+        rrp = _rot_rp(roll, pitch)
+        feet_t = np.array([leg.hip + leg.sign * qk.foot_position(leg, tuple(m.q[i]))
+                           for i, leg in enumerate(self.legs)])
+        feet_h = feet_t @ rrp.T
+        self.contact = m.foot_force[:, 2] > s.contact_force
+        self._estimate(m, rrp, feet_h)
+        self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
+        self._gait(t)
+        use = self.stance & self.contact
+        if not use.any():
+            use = self.stance
+        f = np.zeros((4, 3))
+        f[use] = distribute(self._wrench(rrp, m.gyro), feet_h[use], s.mu, s.f_min)
+        self.f_des = f
+        q_ref = []
+        f_leg = np.zeros((4, 3))
+        for i, leg in enumerate(self.legs):
+            p_t = rrp.T @ self.p_ref[i]
+            try:
+                q = qk.foot_ik(leg, leg.sign * (p_t - leg.hip))
+            except ValueError:
+                q = self.q_ref[i]
+            q_ref.append(q)
+            f_leg[i] = leg.sign * (rrp.T @ f[i])
+        self.q_ref = q_ref
+        return np.array(q_ref), f_leg
+
+
+def feedforward_loads(legs: tuple[QuadLeg, ...], q: np.ndarray, f_leg: np.ndarray) -> np.ndarray:
+    """Cylinder loads ``F = -J_c(q)^T f`` (12,) [N] (positive pressing) of ground forces."""
+    out = np.empty(3 * len(legs))
+    for i, leg in enumerate(legs):
+        out[3 * i:3 * i + 3] = -qk.cylinder_jacobian(leg, tuple(q[i])).T @ f_leg[i]
+    return out

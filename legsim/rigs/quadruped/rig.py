@@ -1,0 +1,262 @@
+"""The hydraulic quadruped as a `Rig`: twelve HDUs, the whole-body layer, its scenarios.
+
+One `HduActuator` per cylinder (``FL.haa``, ``FL.hip``, ``FL.knee``, ...) in
+one list, in qpos order, coupled through `legsim.sim.coupling`; each takes
+its supply pressure from its own parameters (an ideal supply): a shared
+supply replaces ``HduParams.supply_pressure`` per step in the coupling's
+list. Each HDU runs the cylinder-space controller of ``controller.mode``
+(`controllers.quadruped.joints.QuadJoints`), driven by the whole-body layer
+(`controllers.quadruped.whole_body.WholeBody`).
+
+**Start.** Standing (``quad.drop_height = 0``): home, the hydraulics at the
+pressures that hold it with each foot carrying a quarter of the weight, the
+trunk lowered by the rubber's static penetration (secant search on the four
+touch sensors). Dropped: home, the hydraulics holding the legs in the air,
+the feet ``drop_height`` above the ground, released.
+
+**Push** (``quad.push_force``): a lateral force on the trunk's origin for
+``quad.push_duration`` from ``quad.push_time``. **Leg loss**
+(``quad.lost_leg``): at ``quad.leg_loss_time`` that foot stops colliding
+with the ground (the ground under it vanishes).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from controllers.modes import MODES
+from controllers.plant_model import ModelErrors, controller_model
+from controllers.quadruped.joints import QuadJoints
+from controllers.quadruped.whole_body import (
+    BodyMeasurement,
+    WholeBody,
+    WholeBodySettings,
+    feedforward_loads,
+)
+from legsim.config.record import Config
+from legsim.hydraulics.plant import HduActuator, equilibrium_state
+from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
+from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
+from legsim.rigs.quadruped.model import scene_path
+from legsim.rigs.quadruped.power import supply_flow
+from legsim.rigs.quadruped.sensing import QuadSensing, foot_forces
+from legsim.rigs.quadruped.signals import HDU_NAMES, QUAD_SIGNALS
+from legsim.rigs.quadruped.statics import QuadStatics, home_pose, quad_statics
+from legsim.sim.coupling import Coupling, bind_cylinder
+from legsim.sim.events import SimulationDiverged, check_finite
+from legsim.sim.loop import Rig
+from legsim.sim.model import element_id, load_physics, model_of
+
+_BAD_STATE_WARNINGS = tuple(int(w) for w in (
+    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS))
+
+
+class QuadrupedRig(Rig):
+    """The hydraulic quadruped on the ground, with the scenario of a configuration."""
+
+    signal_names = QUAD_SIGNALS
+
+    def __init__(self, cfg: Config, statics: QuadStatics | None = None):
+        self.cfg = cfg
+        physics = load_physics(scene_path())
+        self.physics = physics
+        m, d = physics.model.ptr, physics.data.ptr
+        self.model, self.data = m, d
+        self.statics = st = quad_statics(cfg, m) if statics is None else statics
+        self.legs = st.legs
+        rate = cfg["sim.control_rate"]
+        self.params = [cfg.hdu_params(j) for _ in LEG_NAMES for j in JOINTS]
+        self.hdus = [HduActuator(n, p) for n, p in zip(HDU_NAMES, self.params, strict=True)]
+        """The twelve HDUs, one list (a shared supply is wired here)."""
+        self.cyl = [bind_cylinder(m, f"{n.replace('.', '_')}_cylinder", h)
+                    for n, h in zip(HDU_NAMES, self.hdus, strict=True)]
+        self.coupling = Coupling(m, d, self.cyl)
+        self._bind(m)
+        mode = MODES[cfg["controller.mode"]]
+        errors = cfg.record("model", ModelErrors)
+        models = [controller_model(p, errors) for p in self.params]
+        s = cfg.section("quad")
+        self.joints = QuadJoints(self.legs, mode, cfg.record("controller", mode.settings),
+                                 models, 1.0 / rate, (0.0, 0.9, -1.8),
+                                 np.array([s["foot_stiffness_x"], s["foot_stiffness_y"],
+                                           s["foot_stiffness_z"]]),
+                                 np.array([s["foot_damping_x"], s["foot_damping_y"],
+                                           s["foot_damping_z"]]))
+        self.drop_height = s["drop_height"]
+        self.push = (s["push_force"], s["push_time"], s["push_time"] + s["push_duration"])
+        self.lost = None if s["lost_leg"] == "none" else LEG_NAMES.index(s["lost_leg"])
+        self.loss_time = s["leg_loss_time"]
+        self.sensing = QuadSensing(cfg, model_of(scene_path()))
+        self._start()
+        self.body = WholeBody(self.legs, whole_body_settings(cfg, st, self.standing_height),
+                              1.0 / rate)
+        self._reset_controllers()
+        self.p_lo = [p.cavitation_pressure for p in self.params]
+        self.p_hi = [4.0 * p.supply_pressure for p in self.params]
+        self._checks = 0
+
+    def _bind(self, m: mujoco.MjModel) -> None:
+        obj = mujoco.mjtObj
+        self.trunk = element_id(m, obj.mjOBJ_BODY, "trunk")
+        self.foot_geoms = {element_id(m, obj.mjOBJ_GEOM, f"{n}_foot"): i
+                           for i, n in enumerate(LEG_NAMES)}
+        self.foot_geom_ids = list(self.foot_geoms)
+        self.foot_sites = [element_id(m, obj.mjOBJ_SITE, f"{n}_foot") for n in LEG_NAMES]
+        self.touch_adr = [int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, f"{n}_foot_touch")])
+                          for n in LEG_NAMES]
+        self.quat_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_quat")])
+        self.gyro_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_gyro")])
+        self._ff = np.zeros((4, 3))
+        self._wrench = np.zeros(6)
+        self.leg_lost = False
+
+    # --- set-up -------------------------------------------------------------------
+
+    def _start(self) -> None:
+        m, d, st = self.model, self.data, self.statics
+        if self.drop_height > 0.0:
+            h = st.nominal_height + self.drop_height
+            f0 = st.f_air
+        else:
+            h = self._standing_height(st.nominal_height)
+            f0 = st.f_hold
+        self.standing_height = (self._standing_height(st.nominal_height)
+                                if self.drop_height > 0.0 else h)
+        home_pose(m, d, h)
+        for j, c in enumerate(self.cyl):
+            p = c.hdu.params
+            c.hdu.state = equilibrium_state(p, f0[j] / p.piston_area)
+            d.ctrl[c.actuator] = f0[j]
+        mujoco.mj_forward(m, d)
+
+    def _standing_height(self, h0: float) -> float:
+        """Trunk height at which the four touch sensors carry the weight, by secant [m]."""
+        m, d, st = self.model, self.data, self.statics
+
+        def err(h: float) -> float:
+            home_pose(m, d, h)
+            for j, c in enumerate(self.cyl):
+                d.ctrl[c.actuator] = st.f_hold[j]
+            mujoco.mj_forward(m, d)
+            return float(sum(d.sensordata[a] for a in self.touch_adr)) - st.weight
+
+        a, b = h0, h0 - 1e-3
+        fa, fb = err(a), err(b)
+        for _ in range(30):
+            if fb == fa:
+                break
+            a, b, fa = b, b - fb * (b - a) / (fb - fa), fb
+            fb = err(b)
+            if abs(fb) < 1e-4 * st.weight:
+                break
+        return b
+
+    def _reset_controllers(self) -> None:
+        self.coupling.step1()
+        meas, body = self._measure(0)
+        q_ref, f_leg = self.body.update(0.0, body)
+        x_r = self.joints.references(q_ref)
+        f_ff = feedforward_loads(self.legs, body.q, f_leg)
+        self.joints.reset(x_r, f_ff, meas)
+
+    # --- the loop ------------------------------------------------------------------
+
+    def _measure(self, k: int):
+        d = self.data
+        c = self.coupling
+        xv = [c.piston(cy) for cy in self.cyl]
+        x = [a for a, _ in xv]
+        v = [b for _, b in xv]
+        states = [h.state for h in self.hdus]
+        p1 = [s.p_1 for s in states]
+        p2 = [s.p_2 for s in states]
+        quat = d.sensordata[self.quat_adr:self.quat_adr + 4].copy()
+        gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3].copy()
+        q = d.qpos[7:19].copy()
+        qd = d.qvel[6:18].copy()
+        f = foot_forces(self.model, d, self.foot_geoms, self._ff, self._wrench)
+        meas = self.sensing.read(k, x, v, p1, p2, quat, gyro, q, qd, f)
+        self._true = (x, v, states)
+        return meas, BodyMeasurement(quat, gyro, q.reshape(4, 3), qd.reshape(4, 3), f.copy())
+
+    def _events(self, t: float) -> float:
+        d = self.data
+        push, t0, t1 = self.push
+        fy = push if (push and t0 <= t < t1) else 0.0
+        d.xfrc_applied[self.trunk, 1] = fy
+        if self.lost is not None and t >= self.loss_time and not self.leg_lost:
+            g = self.foot_geom_ids[self.lost]
+            self.model.geom_contype[g] = 0
+            self.model.geom_conaffinity[g] = 0
+            self.leg_lost = True
+        return fy
+
+    def sample(self, k: int, t: float) -> tuple[float, ...]:
+        """See `Rig.sample`."""
+        d = self.data
+        fy = self._events(t)
+        meas, body = self._measure(k)
+        wb = self.body
+        q_ref, f_leg = wb.update(t, body)
+        x_r = self.joints.references(q_ref)
+        f_ff = feedforward_loads(self.legs, body.q, f_leg)
+        u = self.joints.update(x_r, f_ff, meas)
+        x, v, states = self._true
+        power = 0.0
+        hdu_rows = []
+        ctl = self.joints.hdus
+        xr = self.joints.x_r
+        for i, h in enumerate(self.hdus):
+            um = h.params.command_max
+            ui = um if u[i] > um else (-um if u[i] < -um else u[i])
+            h.u = ui
+            s = states[i]
+            q_s = supply_flow(h.params, s.x_v, s.p_1, s.p_2)
+            power += h.params.supply_pressure * q_s
+            hdu_rows.extend((x[i], v[i], float(xr[i]), ctl[i].x_D, meas[i].F, s.p_1, s.p_2,
+                             s.x_v, ui, q_s))
+        qp, qv = d.qpos, d.qvel
+        roll, pitch, yaw = wb.rpy
+        feet = []
+        for i in range(4):
+            p = d.site_xpos[self.foot_sites[i]]
+            f = body.foot_force[i]
+            feet.extend((float(p[0]), float(p[1]), float(p[2]), float(f[0]), float(f[1]),
+                         float(f[2]), 1.0 if wb.contact[i] else 0.0,
+                         1.0 if wb.stance[i] else 0.0))
+        return (t, *qp[:7].tolist(), roll, pitch, yaw, *qv[:3].tolist(), wb.height,
+                float(wb.velocity[0]), wb.v_des, fy, power, *qp[7:19].tolist(), *feet,
+                *hdu_rows)
+
+    def check(self, t: float, row: tuple[float, ...]) -> None:
+        """See `Rig.check`: finite signals, pressures within bounds, no MuJoCo warning."""
+        total = sum(row)
+        if total != total or total in (math.inf, -math.inf):
+            check_finite(t, self.signal_names, row)
+        for i, h in enumerate(self.hdus):
+            s = h.state
+            if not self.p_lo[i] <= s.p_1 <= self.p_hi[i]:
+                raise SimulationDiverged(t, f"{h.name}.p_1", s.p_1)
+            if not self.p_lo[i] <= s.p_2 <= self.p_hi[i]:
+                raise SimulationDiverged(t, f"{h.name}.p_2", s.p_2)
+            if h.stiff_steps:
+                raise SimulationDiverged(t, f"{h.name}.{h.stiffest_mode} lambda dt",
+                                         h.stiffest_lambda_dt, h.stiffness_hint())
+        self._checks += 1
+        if self._checks % 8 == 0:
+            warn = self.data.warning
+            for w in _BAD_STATE_WARNINGS:
+                n = warn[w].number
+                if n:
+                    raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))
+
+    def analysis(self) -> QuadAnalysis:
+        """See `Rig.analysis`."""
+        return QuadAnalysis(self.cfg, self.statics, self.standing_height)
+
+
+__all__ = ["QuadrupedRig", "WholeBodySettings"]

@@ -1,0 +1,46 @@
+"""The hydraulic quadruped as a rig plug-in: keys, checks, rig, analysis."""
+
+from __future__ import annotations
+
+from legsim.config.record import Config
+from legsim.rigs.quadruped.keys import HDU_SECTIONS, QUAD_CONTROLLER_DEFAULTS, QUAD_KEYS
+from legsim.rigs.spec import RigSpec
+
+
+def validate(cfg: Config) -> None:
+    """The quadruped's checks before anything is built: its statics on its model."""
+    from legsim.rigs.quadruped.model import scene_path
+    from legsim.rigs.quadruped.statics import quad_statics
+    from legsim.sim.model import model_of
+
+    quad_statics(cfg, model_of(scene_path()))
+
+
+def build(cfg: Config):
+    """The live `legsim.rigs.quadruped.rig.QuadrupedRig`."""
+    from legsim.rigs.quadruped.rig import QuadrupedRig
+
+    return QuadrupedRig(cfg)
+
+
+def analysis(cfg: Config):
+    """The `legsim.rigs.quadruped.analysis.QuadAnalysis` of a configuration."""
+    from legsim.rigs.quadruped.analysis import QuadAnalysis
+
+    return QuadAnalysis(cfg)
+
+
+RIG = RigSpec(
+    name="quadruped",
+    summary="a hydraulic quadruped of HyQReal2's class: four legs, twelve HDUs, a whole-body "
+            "layer (virtual model, trot)",
+    keys=QUAD_KEYS,
+    hdu_sections=HDU_SECTIONS,
+    validate=validate,
+    build=build,
+    analysis=analysis,
+    controller_defaults=QUAD_CONTROLLER_DEFAULTS,
+    key_hints={"leg": "quad.* (the quadruped's scenario keys)", "hdu": "haa.*, hip.* or knee.*",
+               "load": "quad.push_force", "load_hdu": "haa.*, hip.* or knee.*"},
+    references=("position", "force"),
+)

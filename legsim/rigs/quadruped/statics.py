@@ -1,0 +1,94 @@
+"""What a quadruped configuration fixes before the run: standing pose, holding loads, gains.
+
+Computed on the robot's model (read, never stepped), for the configuration's
+checks, the live rig's start and the analysis of a finished run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from controllers.quadruped.joints import map_leg_impedance
+from legsim.config.record import Config
+from legsim.kinematics import quadruped as qk
+from legsim.kinematics.quadruped import QuadLeg
+from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES, quad_legs
+from legsim.sim.model import element_id
+
+HOME = (0.0, 0.9, -1.8)
+"""Each leg's home posture (HAA, hip, knee) [rad]: the leg model's."""
+G = 9.81
+
+
+@dataclass(frozen=True)
+class QuadStatics:
+    """The quadruped's fixed quantities for one configuration.
+
+    Attributes:
+        legs: The four legs.
+        mass: Total mass [kg]. weight: its weight [N].
+        f_hold: Cylinder loads holding home standing, each foot carrying weight / 4 (12,) [N].
+        f_air: Cylinder loads holding home in the air (12,) [N].
+        x_home: Piston positions of home (12,) [m].
+        stiffness: ``K_D`` per HDU (12,) [N/m]. damping: ``C_D`` (12,) [N s/m].
+        nominal_height: Trunk origin height at home, feet touching, no penetration [m].
+    """
+
+    legs: tuple[QuadLeg, ...]
+    mass: float
+    weight: float
+    f_hold: np.ndarray
+    f_air: np.ndarray
+    x_home: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    nominal_height: float
+
+
+def home_pose(model: mujoco.MjModel, data: mujoco.MjData, height: float) -> None:
+    """``data`` at home with the trunk origin at ``height`` [m], at rest; forward."""
+    mujoco.mj_resetDataKeyframe(model, data, element_id(model, mujoco.mjtObj.mjOBJ_KEY, "home"))
+    data.qpos[2] = height
+    mujoco.mj_forward(model, data)
+
+
+def holding_loads(model: mujoco.MjModel, legs: tuple[QuadLeg, ...],
+                  foot_force: float) -> np.ndarray:
+    """Cylinder loads (12,) [N] holding home at rest with a vertical ``foot_force`` [N] per foot."""
+    data = mujoco.MjData(model)
+    home_pose(model, data, 5.0)  # far above the floor: no contact
+    bias = data.qfrc_bias.copy()
+    jac = np.zeros((3, model.nv))
+    out = np.zeros(12)
+    for i, leg in enumerate(legs):
+        site = element_id(model, mujoco.mjtObj.mjOBJ_SITE, f"{LEG_NAMES[i]}_foot")
+        mujoco.mj_jacSite(model, data, jac, None, site)
+        arms = qk.moment_arms(leg, HOME)
+        for j, name in enumerate(JOINTS):
+            jid = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{LEG_NAMES[i]}_{name}_joint")
+            dof = int(model.jnt_dofadr[jid])
+            out[3 * i + j] = (bias[dof] - jac[2, dof] * foot_force) / arms[j]
+    return out
+
+
+def quad_statics(cfg: Config, model: mujoco.MjModel) -> QuadStatics:
+    """The `QuadStatics` of a configuration on the robot's model."""
+    legs = quad_legs(model)
+    mass = float(np.sum(model.body_mass))
+    weight = mass * G
+    s = cfg.section("quad")
+    k_f = np.array([s["foot_stiffness_x"], s["foot_stiffness_y"], s["foot_stiffness_z"]])
+    d_f = np.array([s["foot_damping_x"], s["foot_damping_y"], s["foot_damping_z"]])
+    ks, cs = [], []
+    for leg in legs:
+        k, c = map_leg_impedance(leg, HOME, k_f, d_f)
+        ks.extend(k)
+        cs.extend(c)
+    x_home = np.array([x for leg in legs for x in qk.piston_positions(leg, HOME)])
+    radius = legs[0].planar.foot_radius
+    h0 = radius - float(qk.foot_position(legs[0], HOME)[2])
+    return QuadStatics(legs, mass, weight, holding_loads(model, legs, weight / 4.0),
+                       holding_loads(model, legs, 0.0), x_home, np.array(ks), np.array(cs), h0)
