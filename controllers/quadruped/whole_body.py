@@ -159,15 +159,17 @@ class WholeBody:
         c = self.contact
         if not c.any():
             return
-        self.height = float(self.s.foot_radius - np.mean(feet_h[c, 2]))
-        w = rrp @ m.gyro
-        vs = []
-        for i in np.nonzero(c)[0]:
+        idx = np.nonzero(c)[0]
+        self.height = float(self.s.foot_radius - feet_h[idx, 2].mean())
+        wx, wy, wz = (rrp @ m.gyro).tolist()
+        v = np.zeros(3)
+        for i in idx:
             leg = self.legs[i]
-            v_c = qk.foot_jacobian(leg, tuple(m.q[i])) @ m.qd[i]
-            vs.append(-np.cross(w, feet_h[i]) - rrp @ (leg.sign * v_c))
-        v = np.mean(vs, axis=0)
-        self.velocity += self._a_v * (v - self.velocity)
+            v_t = leg.sign * (qk.foot_jacobian(leg, m.q[i]) @ m.qd[i])
+            px, py, pz = feet_h[i].tolist()
+            v -= (wy * pz - wz * py, wz * px - wx * pz, wx * py - wy * px)
+            v -= rrp @ v_t
+        self.velocity += self._a_v * (v / idx.size - self.velocity)
 
     def _wrench(self, rrp: np.ndarray, gyro: np.ndarray) -> np.ndarray:
         s = self.s

@@ -58,35 +58,68 @@ class QuadLeg:
     haa_stroke: float
     haa_range: tuple[float, float]
 
+    def __post_init__(self) -> None:
+        """Precompute the planar leg's constants (the hot loop calls these functions often)."""
+        g = self.planar
+        tri = {}
+        for j in ("hip", "knee"):
+            # the planar leg's own triangle (legsim.kinematics.leg): pin radii and gamma - theta
+            if j == "hip":
+                b, r = g.hip_cyl_base_in_carriage, g.hip_cyl_rod_in_thigh
+            else:
+                b = (g.knee_cyl_base_in_thigh[0] - g.knee_in_thigh[0],
+                     g.knee_cyl_base_in_thigh[1] - g.knee_in_thigh[1])
+                r = g.knee_cyl_rod_in_shank
+            tri[j] = (math.hypot(*b), math.hypot(*r),
+                      math.atan2(r[0], r[1]) - math.atan2(b[0], b[1]),
+                      float(getattr(g, f"{j}_axis_sign")), g.retracted_length(j))
+        object.__setattr__(self, "_tri", tri)
+
+
+def _rot(theta: float, v: tuple[float, float]) -> tuple[float, float]:
+    """``v`` (x, z) turned by ``theta`` about +y (`legsim.kinematics.leg` convention)."""
+    c, s = math.cos(theta), math.sin(theta)
+    return v[0] * c + v[1] * s, -v[0] * s + v[1] * c
+
 
 def _rx(a: float, y: float, z: float) -> tuple[float, float]:
     c, s = math.cos(a), math.sin(a)
     return c * y - s * z, s * y + c * z
 
 
-def foot_position(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
+def planar_foot(leg: QuadLeg, q_hip: float, q_knee: float):
+    """Planar foot (x, z) and the shank vector (x, z) relative to the hip axis [m]."""
+    g = leg.planar
+    th = g.hip_axis_sign * q_hip
+    kx, kz = _rot(th, g.knee_in_thigh)
+    sx, sz = _rot(th + g.knee_axis_sign * q_knee, g.foot_in_shank)
+    return kx + sx, kz + sz, sx, sz
+
+
+def foot_position(leg: QuadLeg, q) -> np.ndarray:
     """Foot centre in the canonical frame [m], shape (3,), for (HAA, hip, knee) [rad]."""
-    x, z = lk.foot_position(leg.planar, q[1], q[2])
+    x, z, _, _ = planar_foot(leg, q[1], q[2])
     y2, z2 = _rx(q[0], leg.plane_offset, z)
     return np.array([x, y2, z2])
 
 
-def foot_jacobian(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
+def foot_jacobian(leg: QuadLeg, q) -> np.ndarray:
     """``d p / d (a, q_hip, q_knee)`` in the canonical frame [m/rad], shape (3, 3)."""
     a = q[0]
-    x, z = lk.foot_position(leg.planar, q[1], q[2])
-    jp = lk.foot_jacobian(leg.planar, q[1], q[2])
+    g = leg.planar
+    x, z, sx, sz = planar_foot(leg, q[1], q[2])
+    sh, sk = g.hip_axis_sign, g.knee_axis_sign
+    # planar columns: d/dtheta R(theta) v = (z, -x) of the rotated vector
+    jh = (sh * z, -sh * x)
+    jk = (sk * sz, -sk * sx)
     c, s = math.cos(a), math.sin(a)
     d = leg.plane_offset
-    jac = np.empty((3, 3))
-    jac[:, 0] = (0.0, -s * d - c * z, c * d - s * z)
-    for j in (1, 2):
-        dx, dz = jp[0, j - 1], jp[1, j - 1]
-        jac[:, j] = (dx, -s * dz, c * dz)
-    return jac
+    return np.array([[0.0, jh[0], jk[0]],
+                     [-s * d - c * z, -s * jh[1], -s * jk[1]],
+                     [c * d - s * z, c * jh[1], c * jk[1]]])
 
 
-def foot_ik(leg: QuadLeg, p: np.ndarray) -> tuple[float, float, float]:
+def foot_ik(leg: QuadLeg, p) -> tuple[float, float, float]:
     """(HAA, hip, knee) [rad] that put the foot at canonical ``p`` [m].
 
     Raises:
@@ -105,6 +138,14 @@ def foot_ik(leg: QuadLeg, p: np.ndarray) -> tuple[float, float, float]:
     return a, qh, qk
 
 
+def _planar_length(leg: QuadLeg, joint: str, q: float) -> tuple[float, float]:
+    """Planar cylinder length [m] and moment arm [m] (law of cosines, as the leg's)."""
+    a, c, off, s, _ = leg._tri[joint]
+    gamma = off + s * q
+    length = math.sqrt(max(0.0, a * a + c * c - 2.0 * a * c * math.cos(gamma)))
+    return length, s * a * c * math.sin(gamma) / length
+
+
 def haa_length(leg: QuadLeg, a: float) -> float:
     """Abduction cylinder pin-to-pin length [m] at HAA angle ``a`` [rad]."""
     ry, rz = _rx(a, *leg.haa_rod)
@@ -121,15 +162,16 @@ def haa_moment_arm(leg: QuadLeg, a: float) -> float:
 
 def piston_positions(leg: QuadLeg, q: tuple[float, float, float]) -> tuple[float, float, float]:
     """Piston positions (HAA, hip, knee) [m] of a posture."""
+    lh = _planar_length(leg, "hip", q[1])[0]
+    lk_ = _planar_length(leg, "knee", q[2])[0]
     return (haa_length(leg, q[0]) - leg.haa_retracted_length,
-            lk.piston_position(leg.planar, "hip", q[1]),
-            lk.piston_position(leg.planar, "knee", q[2]))
+            lh - leg._tri["hip"][4], lk_ - leg._tri["knee"][4])
 
 
 def moment_arms(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:
     """Moment arms ``dL_j/dq_j`` (HAA, hip, knee) [m], shape (3,)."""
-    return np.array([haa_moment_arm(leg, q[0]), lk.moment_arm(leg.planar, "hip", q[1]),
-                     lk.moment_arm(leg.planar, "knee", q[2])])
+    return np.array([haa_moment_arm(leg, q[0]), _planar_length(leg, "hip", q[1])[1],
+                     _planar_length(leg, "knee", q[2])[1]])
 
 
 def cylinder_jacobian(leg: QuadLeg, q: tuple[float, float, float]) -> np.ndarray:

@@ -115,7 +115,7 @@
     <body name="trunk" pos="0 0 0.4938562">
       <freejoint name="root"/>
       <inertial pos="0 0 0" mass="83.07" diaginertia="1.2467422 6.005961 6.4552312"/>
-      <geom name="trunk" type="box" contype="0" conaffinity="0" group="2" size="0.45 0.175 0.12" material="trunk" density="0" pos="0 0 0"/>
+      <geom name="trunk" type="box" contype="2" conaffinity="0" group="2" size="0.45 0.175 0.12" material="trunk" density="0" pos="0 0 0"/>
       <site name="imu" pos="0 0 0" size="0.01"/>
       <site name="FL_mount" group="4" pos="0.4042 0.1005 0" quat="1 0 0 0" size="0.005"/>
       <body pos="0.4042 0.1005 0" quat="1 0 0 0" name="FL">

@@ -19,7 +19,8 @@
 
   <worldbody>
     <light pos="0 -1 3" dir="0 0.3 -1" directional="true"/>
-    <geom name="floor" type="plane" size="0 0 0.05" material="groundplane"/>
+    <!-- conaffinity 3: the feet (contype 1) and the trunk (contype 2) land on it -->
+    <geom name="floor" type="plane" size="0 0 0.05" material="groundplane" conaffinity="3"/>
     <camera name="side" pos="0 -2.6 0.6" xyaxes="1 0 0 0 0 1" fovy="45" mode="trackcom"/>
   </worldbody>
 </mujoco>

@@ -188,8 +188,8 @@ def assemble():
     trunk.add("inertial", pos=[0.0, 0.0, 0.0], mass=TRUNK_MASS,
               diaginertia=[k * (ly**2 + lz**2), k * (lx**2 + lz**2), k * (lx**2 + ly**2)])
     trunk.add("geom", name="trunk", type="box", size=[0.5 * lx, 0.5 * ly, 0.5 * lz],
-              pos=[0.0, 0.0, 0.0], material="trunk", contype=0, conaffinity=0, group=2,
-              density=0)
+              pos=[0.0, 0.0, 0.0], material="trunk", contype=2, conaffinity=0, group=2,
+              density=0)  # collides with the floor (conaffinity 3), not with the feet
     trunk.add("site", name="imu", pos=[0.0, 0.0, 0.0], size=[0.01])
     for m in LEGS:
         site = trunk.add("site", name=f"{m.name}_mount", pos=[m.x, m.y, 0.0],

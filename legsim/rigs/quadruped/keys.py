@@ -35,6 +35,9 @@ QUAD_KEYS: tuple[Key, ...] = (
     Key("quad.foot_damping_x", 400.0, "N s/m", "foot damping, leg x", 0.0, 1e7),
     Key("quad.foot_damping_y", 400.0, "N s/m", "foot damping, outward", 0.0, 1e7),
     Key("quad.foot_damping_z", 300.0, "N s/m", "foot damping, vertical", 0.0, 1e7),
+    Key("quad.body_rate", 250.0, "Hz", "rate of the whole-body layer (the HDU controllers run at "
+        "sim.control_rate; the body's references and loads are held in between); must divide "
+        "sim.control_rate", 1.0, 1e5),
     Key("quad.gait", "stand", "", "'stand' (four feet in stance) or 'trot' (diagonal pairs)",
         choices=("stand", "trot")),
     Key("quad.period", 0.5, "s", "trot cycle", 0.1, 5.0),

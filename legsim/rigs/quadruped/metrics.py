@@ -15,8 +15,8 @@ Definitions (all from ``signals.npz``, sampled at the control rate):
   four feet's normal forces over the weight (standing: 1).
 * ``peak_ground_force_N``: largest sum of the normal forces; per foot
   ``FL.peak_ground_force_N``.
-* ``mean_hydraulic_power_W``: mean of ``hydraulic_power`` (sum of ``p_s Q``
-  over the twelve HDUs, ideal supply) over the run.
+* ``mean_hydraulic_power_W``: mean over the run of the sum of ``p_s Q`` over the
+  twelve HDUs (ideal supply; `legsim.rigs.quadruped.power.hydraulic_power`).
 * Forward motion, from the first sample where ``v_des`` reaches its final
   value (after the ramp) to the end: ``forward_speed_m_per_s`` (distance over
   time of the trunk's x), ``cost_of_transport`` = hydraulic energy over
@@ -33,6 +33,7 @@ import numpy as np
 from legsim.analysis.stall import find_stalls, stall_events
 from legsim.rigs.leg.metrics import chatter_episodes, contact_transitions
 from legsim.rigs.quadruped.legs import LEG_NAMES
+from legsim.rigs.quadruped.power import hydraulic_power
 from legsim.sim.events import Event
 
 
@@ -135,7 +136,7 @@ def quad_metrics(rig: Any, s: dict[str, np.ndarray]) -> dict[str, Any]:
         out[f"{n}.pressure_min_pa"] = float(min(np.min(s[f"{n}.p_1"]), np.min(s[f"{n}.p_2"])))
         out[f"{n}.pressure_max_pa"] = float(max(np.max(s[f"{n}.p_1"]), np.max(s[f"{n}.p_2"])))
     out["stall_events"] = stalls
-    power = s["hydraulic_power"]
+    power = hydraulic_power(rig.params, s)
     out["mean_hydraulic_power_W"] = float(np.mean(power))
     w = _forward_window(s)
     out["forward_speed_m_per_s"] = math.nan

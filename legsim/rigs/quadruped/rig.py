@@ -41,7 +41,6 @@ from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.rigs.quadruped.model import scene_path
-from legsim.rigs.quadruped.power import supply_flow
 from legsim.rigs.quadruped.sensing import QuadSensing, foot_forces
 from legsim.rigs.quadruped.signals import HDU_NAMES, QUAD_SIGNALS
 from legsim.rigs.quadruped.statics import QuadStatics, home_pose, quad_statics
@@ -86,6 +85,7 @@ class QuadrupedRig(Rig):
                                            s["foot_stiffness_z"]]),
                                  np.array([s["foot_damping_x"], s["foot_damping_y"],
                                            s["foot_damping_z"]]))
+        self.body_every = max(1, round(rate / s["body_rate"]))
         self.drop_height = s["drop_height"]
         self.push = (s["push_force"], s["push_time"], s["push_time"] + s["push_duration"])
         self.lost = None if s["lost_leg"] == "none" else LEG_NAMES.index(s["lost_leg"])
@@ -97,6 +97,7 @@ class QuadrupedRig(Rig):
         self._reset_controllers()
         self.p_lo = [p.cavitation_pressure for p in self.params]
         self.p_hi = [4.0 * p.supply_pressure for p in self.params]
+        self._u_max = [p.command_max for p in self.params]
         self._checks = 0
 
     def _bind(self, m: mujoco.MjModel) -> None:
@@ -162,6 +163,7 @@ class QuadrupedRig(Rig):
         x_r = self.joints.references(q_ref)
         f_ff = feedforward_loads(self.legs, body.q, f_leg)
         self.joints.reset(x_r, f_ff, meas)
+        self._held = (x_r, f_ff)
 
     # --- the loop ------------------------------------------------------------------
 
@@ -201,24 +203,21 @@ class QuadrupedRig(Rig):
         fy = self._events(t)
         meas, body = self._measure(k)
         wb = self.body
-        q_ref, f_leg = wb.update(t, body)
-        x_r = self.joints.references(q_ref)
-        f_ff = feedforward_loads(self.legs, body.q, f_leg)
-        u = self.joints.update(x_r, f_ff, meas)
+        if k % self.body_every == 0:
+            q_ref, f_leg = wb.update(t, body)
+            self._held = (self.joints.references(q_ref),
+                          feedforward_loads(self.legs, body.q, f_leg))
+        u = self.joints.update(*self._held, meas)
         x, v, states = self._true
-        power = 0.0
         hdu_rows = []
         ctl = self.joints.hdus
-        xr = self.joints.x_r
+        xr = self.joints.x_r.tolist()
         for i, h in enumerate(self.hdus):
-            um = h.params.command_max
+            um = self._u_max[i]
             ui = um if u[i] > um else (-um if u[i] < -um else u[i])
             h.u = ui
             s = states[i]
-            q_s = supply_flow(h.params, s.x_v, s.p_1, s.p_2)
-            power += h.params.supply_pressure * q_s
-            hdu_rows.extend((x[i], v[i], float(xr[i]), ctl[i].x_D, meas[i].F, s.p_1, s.p_2,
-                             s.x_v, ui, q_s))
+            hdu_rows.extend((x[i], v[i], xr[i], ctl[i].x_D, meas[i].F, s.p_1, s.p_2, s.x_v, ui))
         qp, qv = d.qpos, d.qvel
         roll, pitch, yaw = wb.rpy
         feet = []
@@ -229,7 +228,7 @@ class QuadrupedRig(Rig):
                          float(f[2]), 1.0 if wb.contact[i] else 0.0,
                          1.0 if wb.stance[i] else 0.0))
         return (t, *qp[:7].tolist(), roll, pitch, yaw, *qv[:3].tolist(), wb.height,
-                float(wb.velocity[0]), wb.v_des, fy, power, *qp[7:19].tolist(), *feet,
+                float(wb.velocity[0]), wb.v_des, fy, *qp[7:19].tolist(), *feet,
                 *hdu_rows)
 
     def check(self, t: float, row: tuple[float, ...]) -> None:
@@ -238,7 +237,7 @@ class QuadrupedRig(Rig):
         if total != total or total in (math.inf, -math.inf):
             check_finite(t, self.signal_names, row)
         for i, h in enumerate(self.hdus):
-            s = h.state
+            s = self._true[2][i]
             if not self.p_lo[i] <= s.p_1 <= self.p_hi[i]:
                 raise SimulationDiverged(t, f"{h.name}.p_1", s.p_1)
             if not self.p_lo[i] <= s.p_2 <= self.p_hi[i]:

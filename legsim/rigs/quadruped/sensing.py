@@ -1,5 +1,4 @@
-"""What the quadruped's controllers get: each HDU's sensors, the IMU, the foot force sensors
-and the load each cylinder carries.
+"""What the quadruped's controllers get: HDU sensors, IMU, foot forces, cylinder loads.
 
 As on the leg (`legsim.rigs.leg.sensing`), no rod load cell feeds the
 compliance laws: each cylinder's quasi-static load is estimated from the
@@ -87,7 +86,8 @@ class LoadEstimator:
         Args:
             quat: Trunk orientation (w, x, y, z).
             gyro: Trunk angular velocity, trunk frame [rad/s].
-            q: Joint angles (12,) [rad]. qd: joint velocities (12,) [rad/s].
+            q: Joint angles (12,) [rad].
+            qd: Joint velocities (12,) [rad/s].
             f: Ground force on each foot, world (4, 3) [N].
         """
         m, d = self.model, self.data

@@ -1,0 +1,87 @@
+"""The quadruped rig: standing carries the weight, the force distribution, the trot stays up."""
+
+import math
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from controllers.quadruped import gait  # noqa: E402
+from controllers.quadruped.force_distribution import distribute, grasp_matrix  # noqa: E402
+from legsim.run import run  # noqa: E402
+from legsim.scenario.files import load_scenario  # noqa: E402
+
+G = 9.81
+MASS = 83.07 + 4 * (5.07 + 4.627 + 1.2089)  # HyQReal2 with the power unit [kg]
+
+
+def _run(name, over):
+    out = run(load_scenario(name, over), None, rrd=False)
+    assert out.result.status == "completed", out.result.message
+    return out
+
+
+def test_distribution_of_the_weight_over_four_symmetric_feet_is_a_quarter_each():
+    feet = np.array([[0.4, 0.26, -0.46], [0.4, -0.26, -0.46], [-0.4, 0.26, -0.46],
+                     [-0.4, -0.26, -0.46]])
+    w = np.array([0.0, 0.0, MASS * G, 0.0, 0.0, 0.0])
+    f = distribute(w, feet, 0.5, 0.0)
+    np.testing.assert_allclose(f[:, 2], MASS * G / 4, rtol=1e-12)
+    np.testing.assert_allclose(f[:, :2], 0.0, atol=1e-9)
+    # a pitching moment M_y shifts load from the front to the hind feet
+    w[4] = 100.0
+    f = distribute(w, feet, 0.5, 0.0)
+    np.testing.assert_allclose(grasp_matrix(feet) @ f.ravel(), w, atol=1e-9)
+    # M_y = -sum x f_z: -0.4 (2 (-d)) + 0.4 (2 d) = 1.6 d, so hind - front = 2 d = M_y / 0.8
+    assert f[2, 2] - f[0, 2] == pytest.approx(100.0 / 0.8, rel=1e-9)
+
+
+def test_distribution_respects_the_friction_cone():
+    feet = np.array([[0.4, 0.26, -0.46], [-0.4, -0.26, -0.46]])
+    f = distribute(np.array([500.0, 0.0, 600.0, 0.0, 0.0, 0.0]), feet, 0.5, 10.0)
+    assert np.all(np.hypot(f[:, 0], f[:, 1]) <= 0.5 * f[:, 2] + 1e-9)
+    assert np.all(f[:, 2] >= 10.0)
+
+
+def test_trot_timing_and_swing_shape():
+    ph = gait.phases(0.1, 0.5)
+    assert ph[0] == pytest.approx(0.2) and ph[1] == pytest.approx(0.7)
+    assert ph[0] == ph[3] and ph[1] == ph[2]  # diagonal pairs together
+    p0, p1 = np.array([0.0, 0.0, -0.46]), np.array([0.1, 0.0, -0.46])
+    mid = gait.swing_point(p0, p1, 0.5, -0.46, 0.08)
+    assert mid[2] == pytest.approx(-0.46 + 0.08) and mid[0] == pytest.approx(0.05)
+    end = gait.swing_point(p0, p1, 1.0, -0.46, 0.08)
+    np.testing.assert_allclose(end, p1)
+    # Raibert: p_hip + v T_st / 2 + k (v - v_des)
+    t = gait.raibert_target(np.array([0.4, 0.26, 0.0]), np.array([0.5, 0.0, 0.0]),
+                            np.array([0.4, 0.0, 0.0]), 0.3, 0.05)
+    np.testing.assert_allclose(t, [0.4 + 0.075 + 0.005, 0.26])
+
+
+def test_standing_the_ground_carries_the_weight():
+    out = _run("quad-stance", {"sim.duration": 0.4, "quad.push_force": 0.0})
+    s = out.result.signals
+    fz = sum(s[f"{leg}.foot.fz"] for leg in ("FL", "FR", "HL", "HR"))
+    tail = s["t"] > 0.3
+    assert np.mean(fz[tail]) == pytest.approx(MASS * G, rel=0.01)
+    assert out.metrics["ground_force_ratio"] == pytest.approx(1.0, abs=0.01)
+    assert out.metrics["mass_kg"] == pytest.approx(MASS)
+    # every foot a quarter, the trunk level
+    for leg in ("FL", "FR", "HL", "HR"):
+        assert np.mean(s[f"{leg}.foot.fz"][tail]) == pytest.approx(MASS * G / 4, rel=0.02)
+    assert np.max(np.abs(s["trunk.roll"])) < 1e-3
+    assert not out.metrics["fall"]
+
+
+def test_trot_keeps_the_trunk_up_and_moves_forward():
+    out = _run("quad-trot", {"sim.duration": 2.5, "quad.speed_time": 0.5})
+    m = out.metrics
+    assert not m["fall"]
+    assert not [e for e in out.result.events if e.kind == "fall"]
+    assert max(abs(m["roll_rad_min"]), abs(m["roll_rad_max"])) < math.radians(10)
+    assert max(abs(m["pitch_rad_min"]), abs(m["pitch_rad_max"])) < math.radians(10)
+    for leg in ("FL", "FR", "HL", "HR"):
+        assert m[f"{leg}.liftoffs"] >= 4  # it really steps: 2 s at 2 Hz
+    assert m["forward_speed_m_per_s"] > 0.25
