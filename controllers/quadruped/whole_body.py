@@ -22,6 +22,13 @@ and pitch: z up, x along the heading):
    one would have them: the foot springs right the trunk.
 5. Each leg's reference point and ground force go to `QuadJoints`
    (inverse kinematics, the force as each HDU's feedforward load).
+
+**Lost foothold** (standing only): a stance foot without contact for
+``loss_delay`` while at least two others touch is taken out of the stance
+set; its leg is lifted by ``swing_height``, and the trunk is moved over the
+centroid of the remaining feet (the stance references shift the other way,
+at ``shift_speed``), so that the centre of mass gets inside their support
+triangle instead of on its edge.
 """
 
 from __future__ import annotations
@@ -65,6 +72,8 @@ class WholeBodySettings:
         f_min: Smallest normal force of a stance foot [N].
         velocity_filter: Cut-off of the velocity estimate's low-pass [Hz].
         contact_force: Normal force above which a foot is in contact [N].
+        loss_delay: Time without contact that makes a stance foot lost [s].
+        shift_speed: Speed of the trunk shift after a lost foothold [m/s].
     """
 
     mass: float
@@ -88,6 +97,8 @@ class WholeBodySettings:
     f_min: float = 10.0
     velocity_filter: float = 10.0
     contact_force: float = 20.0
+    loss_delay: float = 0.03
+    shift_speed: float = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -154,6 +165,9 @@ class WholeBody:
         self.rpy = (0.0, 0.0, 0.0)
         self._a_v = 1.0 - math.exp(-2.0 * math.pi * s.velocity_filter * dt)
         self._yaw0: float | None = None
+        self.lost: int | None = None
+        self._miss = np.zeros(4)
+        self._shift = np.zeros(3)
 
     def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray) -> None:
         c = self.contact
@@ -182,9 +196,32 @@ class WholeBody:
                         -s.d_yaw * w[2]])
         return np.concatenate([f, mom])
 
+    def _stand(self) -> None:
+        """Standing: every foot in stance, unless one lost its foothold (module doc)."""
+        s = self.s
+        if self.lost is None:
+            miss = self.stance & ~self.contact
+            self._miss = np.where(miss, self._miss + self.dt, 0.0)
+            lost = np.nonzero(self._miss > s.loss_delay)[0]
+            if lost.size and int(self.contact.sum()) >= 2:
+                self.lost = int(lost[0])
+                self.stance[self.lost] = False
+        if self.lost is None:
+            return
+        keep = np.arange(4) != self.lost
+        target = np.zeros(3)
+        target[:2] = self.nominal[keep, :2].mean(axis=0)
+        step = target - self._shift
+        n = float(np.linalg.norm(step))
+        lim = s.shift_speed * self.dt
+        self._shift += step if n <= lim else step * (lim / n)
+        self.p_ref = self.nominal - self._shift
+        self.p_ref[self.lost, 2] += s.swing_height
+
     def _gait(self, t: float) -> None:
         s = self.s
         if s.gait != "trot":
+            self._stand()
             return
         t_st = s.duty * s.period
         vd = np.array([self.v_des, 0.0, 0.0])

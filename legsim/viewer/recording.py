@@ -82,6 +82,8 @@ class RecordingLayout:
         plot_row_shares: Relative heights of the plot rows, or None for equal
             heights. The viewer labels a y axis only at powers of ten at least
             20 px apart, so a plot spanning e.g. -6000..6000 N needs some 250 px.
+        plot_tabs: More plots in tabs beside ``plots`` (one tab per name, its
+            plots top to bottom), e.g. one tab per leg; empty: no tabs.
     """
 
     plots: tuple[PlotGroup, ...]
@@ -91,6 +93,12 @@ class RecordingLayout:
     eye: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
     plot_columns: int = 1
     plot_row_shares: tuple[float, ...] | None = None
+    plot_tabs: tuple[tuple[str, tuple[PlotGroup, ...]], ...] = ()
+
+    @property
+    def all_plots(self) -> tuple[PlotGroup, ...]:
+        """``plots`` and every tab's plots."""
+        return self.plots + tuple(g for _, gs in self.plot_tabs for g in gs)
 
 
 EVENT_MARKER_GAP_S = 0.05
@@ -117,6 +125,10 @@ def blueprint(layout: RecordingLayout) -> rrb.Blueprint:
     right = rrb.Vertical(*[r[0] if len(r) == 1 else rrb.Horizontal(*r) for r in rows],
                          row_shares=None if layout.plot_row_shares is None
                          else list(layout.plot_row_shares))
+    if layout.plot_tabs:
+        right = rrb.Tabs(rrb.Vertical(right, name="main"),
+                         *[rrb.Vertical(*[_plot_view(g) for g in gs], name=name)
+                           for name, gs in layout.plot_tabs])
     left = rrb.Vertical(
         rrb.Spatial3DView(
             origin="/scene", name=layout.scene_title,
@@ -177,7 +189,7 @@ def _log_events(rec: rr.RecordingStream, events: Sequence[Event], layout: Record
     if not t.size:  # a run stopped before its first sample: the log only, no plot to mark
         return
     tm = marker_times(te)
-    for g in layout.plots:
+    for g in layout.all_plots:
         first = g.series[0]
         y = np.interp(tm, t, signals[first.signal]) * first.scale
         path = f"{g.entity}/events"
@@ -207,7 +219,7 @@ def write_recording(
         t = signals["t"]
         if t.size:
             times = rr.TimeColumn(TIMELINE, duration=t)
-            for g in layout.plots:
+            for g in layout.all_plots:
                 for s in g.series:
                     entity = f"{g.entity}/{s.signal.replace('.', '_')}"
                     rec.log(entity, rr.SeriesLines(names=s.label, colors=[s.color]),

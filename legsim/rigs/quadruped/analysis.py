@@ -19,7 +19,7 @@ from legsim.sim.model import model_of
 
 _SETTINGS = ("gait", "period", "duty", "swing_height", "raibert_gain", "speed", "speed_time",
              "speed_ramp", "k_z", "d_z", "k_att", "d_att", "d_xy", "d_yaw", "mu", "f_min",
-             "velocity_filter", "contact_force")
+             "velocity_filter", "contact_force", "loss_delay", "shift_speed")
 
 
 def whole_body_settings(cfg: Config, st: QuadStatics, height: float) -> WholeBodySettings:

@@ -61,6 +61,10 @@ QUAD_KEYS: tuple[Key, ...] = (
     Key("quad.velocity_filter", 10.0, "Hz", "cut-off of the trunk velocity estimate", 0.1, 1e3),
     Key("quad.contact_force", 20.0, "N", "foot normal force above which a foot is in contact",
         0.0, 1e4),
+    Key("quad.loss_delay", 0.03, "s", "standing: time without contact that makes a stance foot "
+        "lost (its leg lifts, the trunk moves over the other three)", 0.0, 10.0),
+    Key("quad.shift_speed", 0.5, "m/s", "speed of the trunk's shift over the remaining feet",
+        0.0, 10.0),
     Key("quad.push_force", 0.0, "N", "lateral force on the trunk (+y pushes left)",
         -1e4, 1e4),
     Key("quad.push_time", 1.0, "s", "start of the push", 0.0, 3600.0),

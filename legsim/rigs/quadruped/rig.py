@@ -93,7 +93,7 @@ class QuadrupedRig(Rig):
         self.sensing = QuadSensing(cfg, model_of(scene_path()))
         self._start()
         self.body = WholeBody(self.legs, whole_body_settings(cfg, st, self.standing_height),
-                              1.0 / rate)
+                              self.body_every / rate)
         self._reset_controllers()
         self.p_lo = [p.cavitation_pressure for p in self.params]
         self.p_hi = [4.0 * p.supply_pressure for p in self.params]
