@@ -247,7 +247,8 @@ def _cmd_analyze(args: argparse.Namespace) -> int:
 def _add_perf_parser(sub) -> None:
     b = sub.add_parser("perf", help="performance: cost per physics step, closed loop against "
                        "bare MuJoCo")
-    b.add_argument("scenarios", nargs="*", help="scenarios to measure (default: bench-*, leg-*)")
+    b.add_argument("scenarios", nargs="*", help="scenarios to measure (default: bench-*, leg-*, "
+                   "quad-*)")
     b.add_argument("--json", type=Path, default=None, metavar="PATH", help="also write JSON")
     b.add_argument("--repeat", type=int, default=3, metavar="N",
                    help="rounds per scenario, the median is reported (default 3)")

@@ -38,5 +38,6 @@ def test_without_the_leg_rig_every_leg_scenario_is_skipped_with_the_reason(monke
     run, skipped = perf.scenarios_to_bench()
     legs = sorted(p.stem for p in scenario_dir().glob("leg-*.toml"))
     assert legs and sorted(n for n, _ in skipped) == legs
-    assert sorted(run) == sorted(p.stem for p in scenario_dir().glob("bench-*.toml"))
+    assert sorted(run) == sorted(p.stem for p in scenario_dir().glob("bench-*.toml")) + sorted(
+        p.stem for p in scenario_dir().glob("quad-*.toml"))
     assert all("leg rig" in reason for _, reason in skipped)

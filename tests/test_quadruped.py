@@ -85,3 +85,28 @@ def test_trot_keeps_the_trunk_up_and_moves_forward():
     for leg in ("FL", "FR", "HL", "HR"):
         assert m[f"{leg}.liftoffs"] >= 4  # it really steps: 2 s at 2 Hz
     assert m["forward_speed_m_per_s"] > 0.25
+
+
+@pytest.mark.parametrize("mode", sorted(__import__("controllers.modes").modes.MODES))
+def test_every_mode_of_the_table_stands(mode):
+    out = _run("quad-stance", {"sim.duration": 0.3, "quad.push_force": 0.0,
+                               "controller.mode": mode})
+    m = out.metrics
+    assert m["ground_force_ratio"] == pytest.approx(1.0, abs=0.01)
+    assert abs(m["trunk_height_min_m"] - m["standing_height_m"]) < 0.01
+    assert not m["fall"]
+
+
+def test_drop_lands_on_four_feet_and_stands():
+    out = _run("quad-drop", {"sim.duration": 1.2})
+    m = out.metrics
+    s = out.result.signals
+    # free fall from 0.3 m: touchdown after sqrt(2 h / g) = 0.247 s
+    for leg in ("FL", "FR", "HL", "HR"):
+        assert m[f"{leg}.touchdowns"] >= 1
+        first = next(e.t for e in out.result.events if e.kind == "touchdown"
+                     and e.text.startswith(leg))
+        assert first == pytest.approx(math.sqrt(2 * 0.3 / G), abs=0.01)
+    assert m["peak_ground_force_N"] > 1.5 * MASS * G  # an impact, not a quasi-static landing
+    assert not m["fall"]
+    assert abs(s["trunk.z"][-1] - m["standing_height_m"]) < 0.01

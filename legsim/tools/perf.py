@@ -1,7 +1,7 @@
 """``legsim perf``: what the closed loop costs next to bare MuJoCo, per scenario.
 
-For each benchmarked scenario (every ``bench-*`` one, and every ``leg-*`` one
-once the leg rig exists), measured in the same process, interleaved, the
+For each benchmarked scenario (every ``bench-*`` one, every ``leg-*`` one
+once the leg rig exists, and every ``quad-*`` one), measured in the same process, interleaved, the
 median of ``repeat`` rounds:
 
 * **closed loop** [us per physics step]: `legsim.sim.loop.simulate` as a run
@@ -102,6 +102,7 @@ def scenarios_to_bench() -> tuple[list[str], list[tuple[str, str]]]:
         run += [p.stem for p in legs]
     if not legs:
         skipped.append(("leg-*", "no leg scenarios in scenarios/ yet"))
+    run += [p.stem for p in sorted(scenario_dir().glob("quad-*.toml"))]
     return run, skipped
 
 

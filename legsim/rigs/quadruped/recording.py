@@ -1,5 +1,8 @@
-"""What a quadruped run shows in the Rerun viewer: the robot with its twelve cylinders, a
-ground-reaction arrow per foot, the trunk's plots and a tab per leg."""
+"""What a quadruped run shows in the Rerun viewer.
+
+The robot with its twelve cylinders, a ground-reaction arrow per foot, the
+trunk's plots and a tab per leg.
+"""
 
 from __future__ import annotations
 

@@ -98,6 +98,8 @@ class QuadrupedRig(Rig):
         self.p_lo = [p.cavitation_pressure for p in self.params]
         self.p_hi = [4.0 * p.supply_pressure for p in self.params]
         self._u_max = [p.command_max for p in self.params]
+        self._nan_ok = {QUAD_SIGNALS.index(f"{n}.x_D") for n, c in
+                        zip(HDU_NAMES, self.joints.hdus, strict=True) if math.isnan(c.x_D)}
         self._checks = 0
 
     def _bind(self, m: mujoco.MjModel) -> None:
@@ -235,7 +237,9 @@ class QuadrupedRig(Rig):
         """See `Rig.check`: finite signals, pressures within bounds, no MuJoCo warning."""
         total = sum(row)
         if total != total or total in (math.inf, -math.inf):
-            check_finite(t, self.signal_names, row)
+            skip = self._nan_ok  # x_D of a mode without a position loop (the force school)
+            check_finite(t, tuple(n for i, n in enumerate(self.signal_names) if i not in skip),
+                         tuple(v for i, v in enumerate(row) if i not in skip))
         for i, h in enumerate(self.hdus):
             s = self._true[2][i]
             if not self.p_lo[i] <= s.p_1 <= self.p_hi[i]:
