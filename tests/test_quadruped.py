@@ -28,14 +28,14 @@ def test_distribution_of_the_weight_over_four_symmetric_feet_is_a_quarter_each()
                      [-0.4, -0.26, -0.46]])
     w = np.array([0.0, 0.0, MASS * G, 0.0, 0.0, 0.0])
     f = distribute(w, feet, 0.5, 0.0)
-    np.testing.assert_allclose(f[:, 2], MASS * G / 4, rtol=1e-12)
+    np.testing.assert_allclose(f[:, 2], MASS * G / 4, rtol=1e-8)
     np.testing.assert_allclose(f[:, :2], 0.0, atol=1e-9)
     # a pitching moment M_y shifts load from the front to the hind feet
     w[4] = 100.0
     f = distribute(w, feet, 0.5, 0.0)
-    np.testing.assert_allclose(grasp_matrix(feet) @ f.ravel(), w, atol=1e-9)
+    np.testing.assert_allclose(grasp_matrix(feet) @ f.ravel(), w, atol=1e-5)
     # M_y = -sum x f_z: -0.4 (2 (-d)) + 0.4 (2 d) = 1.6 d, so hind - front = 2 d = M_y / 0.8
-    assert f[2, 2] - f[0, 2] == pytest.approx(100.0 / 0.8, rel=1e-9)
+    assert f[2, 2] - f[0, 2] == pytest.approx(100.0 / 0.8, rel=1e-7)
 
 
 def test_distribution_respects_the_friction_cone():
@@ -110,3 +110,15 @@ def test_drop_lands_on_four_feet_and_stands():
     assert m["peak_ground_force_N"] > 1.5 * MASS * G  # an impact, not a quasi-static landing
     assert not m["fall"]
     assert abs(s["trunk.z"][-1] - m["standing_height_m"]) < 0.01
+
+
+def test_grasp_matrix_is_force_and_moment_of_the_feet():
+    from controllers.quadruped.force_distribution import skew
+
+    feet = np.array([[0.4, 0.26, -0.46], [-0.4, -0.2, -0.5]])
+    g = grasp_matrix(feet)
+    for i in range(2):
+        np.testing.assert_array_equal(g[:3, 3 * i:3 * i + 3], np.eye(3))
+        np.testing.assert_array_equal(g[3:, 3 * i:3 * i + 3], skew(feet[i]))
+    f = np.array([1.0, 2.0, 3.0, -1.0, 0.5, 2.0])
+    np.testing.assert_allclose(g[3:] @ f, np.cross(feet[0], f[:3]) + np.cross(feet[1], f[3:]))

@@ -7,9 +7,11 @@ grasp matrix (6 x 3n)::
     G = [[ I_3      ...  I_3     ],
          [ [r_1]x   ...  [r_n]x  ]]
 
-The distribution is the least-norm solution ``f = G^+ W`` (the pseudo-inverse:
-exact when the wrench is reachable, least squares otherwise, as about the
-diagonal of a trot's two stance feet), then made friction-cone sane: each
+The distribution is the least-norm solution ``f = G^T (G G^T + eps I)^-1 W``
+(the pseudo-inverse ``G^+ W`` regularised by ``eps = 1e-9 tr(G G^T)``: exact to
+about 1e-9 when the wrench is reachable, a damped least-squares answer when it
+is not, as about the diagonal of a trot's two stance feet, where ``G G^T`` is
+singular), then made friction-cone sane: each
 normal force at least ``f_min``, each tangential force scaled into
 ``mu f_z``.
 """
@@ -28,9 +30,13 @@ def grasp_matrix(feet: np.ndarray) -> np.ndarray:
     """``G`` (6, 3n) of the feet ``feet`` (n, 3) [m] relative to the centre of mass."""
     n = feet.shape[0]
     g = np.zeros((6, 3 * n))
-    for i in range(n):
-        g[:3, 3 * i:3 * i + 3] = np.eye(3)
-        g[3:, 3 * i:3 * i + 3] = skew(feet[i])
+    idx = np.arange(n) * 3
+    for a in range(3):
+        g[a, idx + a] = 1.0
+    x, y, z = feet[:, 0], feet[:, 1], feet[:, 2]
+    g[3, idx + 1], g[3, idx + 2] = -z, y
+    g[4, idx + 0], g[4, idx + 2] = z, -x
+    g[5, idx + 0], g[5, idx + 1] = -y, x
     return g
 
 
@@ -46,7 +52,10 @@ def distribute(wrench: np.ndarray, feet: np.ndarray, mu: float, f_min: float) ->
     n = feet.shape[0]
     if n == 0:
         return np.zeros((0, 3))
-    f = (np.linalg.pinv(grasp_matrix(feet)) @ wrench).reshape(n, 3)
+    g = grasp_matrix(feet)
+    ggt = g @ g.T
+    ggt[np.diag_indices(6)] += 1e-9 * np.trace(ggt)
+    f = (g.T @ np.linalg.solve(ggt, wrench)).reshape(n, 3)
     f[:, 2] = np.maximum(f[:, 2], f_min)
     t = np.hypot(f[:, 0], f[:, 1])
     lim = mu * f[:, 2]

@@ -179,7 +179,7 @@ class WholeBody:
         v = np.zeros(3)
         for i in idx:
             leg = self.legs[i]
-            v_t = leg.sign * (qk.foot_jacobian(leg, m.q[i]) @ m.qd[i])
+            v_t = leg.sign * (self._jac[i] @ m.qd[i])
             px, py, pz = feet_h[i].tolist()
             v -= (wy * pz - wz * py, wz * px - wx * pz, wx * py - wy * px)
             v -= rrp @ v_t
@@ -246,17 +246,21 @@ class WholeBody:
             self.p_ref[i] = p
 
     def update(self, t: float, m: BodyMeasurement) -> tuple[np.ndarray, np.ndarray]:
-        """One sample: joint references (4, 3) [rad] and ground forces (4, 3) [N], per leg.
+        """One sample: joint references (4, 3) [rad] and feedforward cylinder loads (12,) [N].
 
-        The ground forces are in each leg's canonical frame (what `QuadJoints` maps).
+        The loads are ``F = -J_c(q)^T f`` of each leg's desired ground force
+        ``f`` (canonical frame) at the measured posture: positive pressing,
+        what `QuadJoints` takes.
         """
         s = self.s
         self.rpy = roll, pitch, yaw = gait.rpy_from_quat(m.quat)
         if self._yaw0 is None:
             self._yaw0 = yaw
         rrp = _rot_rp(roll, pitch)
-        feet_t = np.array([leg.hip + leg.sign * qk.foot_position(leg, tuple(m.q[i]))
+        qs = m.q.tolist()
+        feet_t = np.array([leg.hip + leg.sign * qk.foot_position(leg, qs[i])
                            for i, leg in enumerate(self.legs)])
+        self._jac = [qk.foot_jacobian(leg, qs[i]) for i, leg in enumerate(self.legs)]
         feet_h = feet_t @ rrp.T
         self.contact = m.foot_force[:, 2] > s.contact_force
         self._estimate(m, rrp, feet_h)
@@ -269,22 +273,18 @@ class WholeBody:
         f[use] = distribute(self._wrench(rrp, m.gyro), feet_h[use], s.mu, s.f_min)
         self.f_des = f
         q_ref = []
-        f_leg = np.zeros((4, 3))
+        loads = np.zeros(12)
+        p_t = self.p_ref @ rrp  # rows: R_rp^T p
+        f_t = f @ rrp
         for i, leg in enumerate(self.legs):
-            p_t = rrp.T @ self.p_ref[i]
             try:
-                q = qk.foot_ik(leg, leg.sign * (p_t - leg.hip))
+                q = qk.foot_ik(leg, leg.sign * (p_t[i] - leg.hip))
             except ValueError:
                 q = self.q_ref[i]
             q_ref.append(q)
-            f_leg[i] = leg.sign * (rrp.T @ f[i])
+            if use[i]:
+                arms = qk.moment_arms(leg, qs[i])
+                loads[3 * i:3 * i + 3] = -(self._jac[i].T @ (leg.sign * f_t[i])) / arms
         self.q_ref = q_ref
-        return np.array(q_ref), f_leg
+        return np.array(q_ref), loads
 
-
-def feedforward_loads(legs: tuple[QuadLeg, ...], q: np.ndarray, f_leg: np.ndarray) -> np.ndarray:
-    """Cylinder loads ``F = -J_c(q)^T f`` (12,) [N] (positive pressing) of ground forces."""
-    out = np.empty(3 * len(legs))
-    for i, leg in enumerate(legs):
-        out[3 * i:3 * i + 3] = -qk.cylinder_jacobian(leg, tuple(q[i])).T @ f_leg[i]
-    return out

@@ -109,6 +109,15 @@ class Coupling:
                           d.ten_velocity, d.ctrl)
             self._kernel(0, 0.0, *self._args)  # load (or compile) it now, not mid-run
 
+    @property
+    def rows(self) -> np.ndarray:
+        """Every cylinder's state row (`legsim.hydraulics.plant.ROW_FIELDS`), shape (n, 10).
+
+        The array the HDUs are bound to: reading it is reading each ``hdu.state``
+        at once; writing its ``u`` column sets the held commands.
+        """
+        return self._state
+
     def piston(self, c: Cylinder) -> tuple[float, float]:
         """Piston position [m] and velocity [m/s] of a cylinder (after ``mj_step1``)."""
         d = self.data

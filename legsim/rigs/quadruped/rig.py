@@ -30,12 +30,7 @@ import numpy as np
 from controllers.modes import MODES
 from controllers.plant_model import ModelErrors, controller_model
 from controllers.quadruped.joints import QuadJoints
-from controllers.quadruped.whole_body import (
-    BodyMeasurement,
-    WholeBody,
-    WholeBodySettings,
-    feedforward_loads,
-)
+from controllers.quadruped.whole_body import BodyMeasurement, WholeBody, WholeBodySettings
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
@@ -97,7 +92,9 @@ class QuadrupedRig(Rig):
         self._reset_controllers()
         self.p_lo = [p.cavitation_pressure for p in self.params]
         self.p_hi = [4.0 * p.supply_pressure for p in self.params]
-        self._u_max = [p.command_max for p in self.params]
+        self._p_lo = np.array(self.p_lo)[:, None]
+        self._p_hi = np.array(self.p_hi)[:, None]
+        self._u_max = np.array([p.command_max for p in self.params])
         self._nan_ok = {QUAD_SIGNALS.index(f"{n}.x_D") for n, c in
                         zip(HDU_NAMES, self.joints.hdus, strict=True) if math.isnan(c.x_D)}
         self._checks = 0
@@ -114,6 +111,8 @@ class QuadrupedRig(Rig):
         self.quat_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_quat")])
         self.gyro_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_gyro")])
         self._ff = np.zeros((4, 3))
+        self._tendons = np.array([c.tendon for c in self.cyl], dtype=np.intp)
+        self._retracted = np.array([c.retracted_length for c in self.cyl])
         self._wrench = np.zeros(6)
         self.leg_lost = False
 
@@ -161,9 +160,8 @@ class QuadrupedRig(Rig):
     def _reset_controllers(self) -> None:
         self.coupling.step1()
         meas, body = self._measure(0)
-        q_ref, f_leg = self.body.update(0.0, body)
+        q_ref, f_ff = self.body.update(0.0, body)
         x_r = self.joints.references(q_ref)
-        f_ff = feedforward_loads(self.legs, body.q, f_leg)
         self.joints.reset(x_r, f_ff, meas)
         self._held = (x_r, f_ff)
 
@@ -171,13 +169,12 @@ class QuadrupedRig(Rig):
 
     def _measure(self, k: int):
         d = self.data
-        c = self.coupling
-        xv = [c.piston(cy) for cy in self.cyl]
-        x = [a for a, _ in xv]
-        v = [b for _, b in xv]
-        states = [h.state for h in self.hdus]
-        p1 = [s.p_1 for s in states]
-        p2 = [s.p_2 for s in states]
+        rows = self.coupling.rows
+        x = (d.ten_length[self._tendons] - self._retracted).tolist()
+        v = d.ten_velocity[self._tendons].tolist()
+        states = rows[:, :4].tolist()  # x_v, v_v, p_1, p_2 of each HDU
+        p1 = [s[2] for s in states]
+        p2 = [s[3] for s in states]
         quat = d.sensordata[self.quat_adr:self.quat_adr + 4].copy()
         gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3].copy()
         q = d.qpos[7:19].copy()
@@ -206,20 +203,19 @@ class QuadrupedRig(Rig):
         meas, body = self._measure(k)
         wb = self.body
         if k % self.body_every == 0:
-            q_ref, f_leg = wb.update(t, body)
-            self._held = (self.joints.references(q_ref),
-                          feedforward_loads(self.legs, body.q, f_leg))
+            q_ref, f_ff = wb.update(t, body)
+            self._held = (self.joints.references(q_ref), f_ff)
         u = self.joints.update(*self._held, meas)
         x, v, states = self._true
+        u = np.clip(u, -self._u_max, self._u_max)
+        self.coupling.rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
+        u = u.tolist()
         hdu_rows = []
         ctl = self.joints.hdus
         xr = self.joints.x_r.tolist()
-        for i, h in enumerate(self.hdus):
-            um = self._u_max[i]
-            ui = um if u[i] > um else (-um if u[i] < -um else u[i])
-            h.u = ui
+        for i in range(12):
             s = states[i]
-            hdu_rows.extend((x[i], v[i], xr[i], ctl[i].x_D, meas[i].F, s.p_1, s.p_2, s.x_v, ui))
+            hdu_rows.extend((x[i], v[i], xr[i], ctl[i].x_D, meas[i].F, s[2], s[3], s[0], u[i]))
         qp, qv = d.qpos, d.qvel
         roll, pitch, yaw = wb.rpy
         feet = []
@@ -240,15 +236,18 @@ class QuadrupedRig(Rig):
             skip = self._nan_ok  # x_D of a mode without a position loop (the force school)
             check_finite(t, tuple(n for i, n in enumerate(self.signal_names) if i not in skip),
                          tuple(v for i, v in enumerate(row) if i not in skip))
-        for i, h in enumerate(self.hdus):
-            s = self._true[2][i]
-            if not self.p_lo[i] <= s.p_1 <= self.p_hi[i]:
-                raise SimulationDiverged(t, f"{h.name}.p_1", s.p_1)
-            if not self.p_lo[i] <= s.p_2 <= self.p_hi[i]:
-                raise SimulationDiverged(t, f"{h.name}.p_2", s.p_2)
-            if h.stiff_steps:
-                raise SimulationDiverged(t, f"{h.name}.{h.stiffest_mode} lambda dt",
-                                         h.stiffest_lambda_dt, h.stiffness_hint())
+        rows = self.coupling.rows
+        p = rows[:, 2:4]
+        if (p < self._p_lo).any() or (p > self._p_hi).any() or rows[:, 7].any():
+            for i, h in enumerate(self.hdus):
+                s = h.state
+                if not self.p_lo[i] <= s.p_1 <= self.p_hi[i]:
+                    raise SimulationDiverged(t, f"{h.name}.p_1", s.p_1)
+                if not self.p_lo[i] <= s.p_2 <= self.p_hi[i]:
+                    raise SimulationDiverged(t, f"{h.name}.p_2", s.p_2)
+                if h.stiff_steps:
+                    raise SimulationDiverged(t, f"{h.name}.{h.stiffest_mode} lambda dt",
+                                             h.stiffest_lambda_dt, h.stiffness_hint())
         self._checks += 1
         if self._checks % 8 == 0:
             warn = self.data.warning

@@ -39,9 +39,14 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
     contact frame (rows: normal, tangent 1, tangent 2) to the world.
     """
     out[:] = 0.0
-    for i in range(data.ncon):
-        con = data.contact[i]
-        g1, g2 = con.geom1, con.geom2
+    n = data.ncon
+    if not n:
+        return out
+    con = data.contact
+    geoms = con.geom.tolist()
+    frames = con.frame
+    for i in range(n):
+        g1, g2 = geoms[i]
         k = foot_geoms.get(g2, -1)
         sign = 1.0  # the force acts on geom2 from geom1
         if k < 0:
@@ -50,7 +55,7 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
             if k < 0:
                 continue
         mujoco.mj_contactForce(model, data, i, wrench)
-        out[k] += sign * (wrench[:3] @ con.frame.reshape(3, 3))
+        out[k] += sign * (wrench[:3] @ frames[i].reshape(3, 3))
     return out
 
 
