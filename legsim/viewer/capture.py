@@ -271,15 +271,22 @@ def _take_views(
         if not view.visible:
             continue
         key = keys[view.view_id]
+        t_shot = time.monotonic()
+        try:
+            png = client.take_screenshot(view.view_id)
+        except Exception as e:  # a view in a tab that is not shown (a quadruped leg's) has no
+            if "not found" not in str(e).lower():  # pixels: the viewer says it is not found
+                raise
+            _log.info("view %r: not on screen (a hidden tab), skipped", key)
+            continue
         slug = base = slugify(key)
         n = 2
         while slug in slugs:
             slug = f"{base}_{n}"
             n += 1
         slugs.add(slug)
-        t_shot = time.monotonic()
         path = out / f"view_{slug}.png"
-        path.write_bytes(client.take_screenshot(view.view_id))
+        path.write_bytes(png)
         view_pngs[key] = path
         _log.info("view %r: %.2f s", key, time.monotonic() - t_shot)
     return view_pngs

@@ -84,6 +84,8 @@ class RecordingLayout:
             20 px apart, so a plot spanning e.g. -6000..6000 N needs some 250 px.
         plot_tabs: More plots in tabs beside ``plots`` (one tab per name, its
             plots top to bottom), e.g. one tab per leg; empty: no tabs.
+        track: Entity the 3D camera follows (e.g. ``"/scene/trunk"`` of a walking
+            robot), or None for a fixed camera.
     """
 
     plots: tuple[PlotGroup, ...]
@@ -94,6 +96,7 @@ class RecordingLayout:
     plot_columns: int = 1
     plot_row_shares: tuple[float, ...] | None = None
     plot_tabs: tuple[tuple[str, tuple[PlotGroup, ...]], ...] = ()
+    track: str | None = None
 
     @property
     def all_plots(self) -> tuple[PlotGroup, ...]:
@@ -135,7 +138,7 @@ def blueprint(layout: RecordingLayout) -> rrb.Blueprint:
             background=rrb.BackgroundKind.GradientBright,
             eye_controls=None if layout.eye is None else rrb.EyeControls3D(
                 kind=rrb.Eye3DKind.Orbital, position=layout.eye[0], look_target=layout.eye[1],
-                eye_up=(0.0, 0.0, 1.0)),
+                eye_up=(0.0, 0.0, 1.0), tracking_entity=layout.track),
         ),
         *layout.extra_views,
         rrb.TextLogView(

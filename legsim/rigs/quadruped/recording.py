@@ -65,6 +65,20 @@ def _leg_tab(n: str, rig: Any) -> tuple[str, tuple[PlotGroup, ...]]:
     )
 
 
+def _eye(rig: Any) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """Camera: close on a standing robot; for a trot, far enough to see the whole path.
+
+    The trot's camera also tracks the trunk where the viewer supports it
+    (``RecordingLayout.track``; the headless viewer of the screenshots does not).
+    """
+    sec = rig.section
+    if sec["gait"] != "trot":
+        return (1.2, -2.4, 1.2), (0.3, 0.0, 0.35)
+    span = max(1.0, abs(sec["speed"]) * max(0.0, rig.cfg["sim.duration"] - sec["speed_time"]))
+    mid = 0.5 * span if sec["speed"] >= 0 else -0.5 * span
+    return (mid + 0.2 * span, -1.1 * span - 1.5, 0.45 * span + 0.8), (mid, 0.0, 0.3)
+
+
 def quad_layout(rig: Any) -> RecordingLayout:
     """3D robot; plots of the trunk; a tab per leg (forces, pistons, pressures, valves).
 
@@ -82,8 +96,9 @@ def quad_layout(rig: Any) -> RecordingLayout:
                                + [signals[f"{n}.{j}.q"] for n in LEG_NAMES for j in JOINTS])
         log_moving_bodies(rec, model, qpos, _bodies(), times)
         log_cylinders(rec, model, qpos, cylinders, times)
-        rec.log("scene/floor", rr.Boxes3D(half_sizes=[[6.0, 2.0, 0.002]],
-                                          centers=[[4.0, 0.0, -0.002]],
+        x0, x1 = float(np.min(signals["trunk.x"])) - 1.5, float(np.max(signals["trunk.x"])) + 1.5
+        rec.log("scene/floor", rr.Boxes3D(half_sizes=[[0.5 * (x1 - x0), 1.5, 0.002]],
+                                          centers=[[0.5 * (x0 + x1), 0.0, -0.002]],
                                           colors=[[170, 180, 190]], fill_mode="solid"),
                 static=True)
         n = t.size
@@ -124,5 +139,6 @@ def quad_layout(rig: Any) -> RecordingLayout:
     )
     return RecordingLayout(plots=plots, scene=scene,
                            scene_title="Hydraulic quadruped (ground reactions in red)",
-                           eye=((1.2, -2.4, 1.2), (0.3, 0.0, 0.35)), plot_columns=1,
-                           plot_tabs=tuple(_leg_tab(n, rig) for n in LEG_NAMES))
+                           eye=_eye(rig), plot_columns=1,
+                           plot_tabs=tuple(_leg_tab(n, rig) for n in LEG_NAMES),
+                           track="scene/trunk" if sec["gait"] == "trot" else None)
