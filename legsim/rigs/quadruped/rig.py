@@ -30,7 +30,7 @@ import numpy as np
 from controllers.modes import MODES
 from controllers.plant_model import ModelErrors, controller_model
 from controllers.quadruped.joints import QuadJoints
-from controllers.quadruped.whole_body import BodyMeasurement, WholeBody, WholeBodySettings
+from controllers.quadruped.whole_body import BodyMeasurement, WholeBody
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
@@ -260,5 +260,3 @@ class QuadrupedRig(Rig):
         """See `Rig.analysis`."""
         return QuadAnalysis(self.cfg, self.statics, self.standing_height)
 
-
-__all__ = ["QuadrupedRig", "WholeBodySettings"]
