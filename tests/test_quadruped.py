@@ -122,3 +122,13 @@ def test_grasp_matrix_is_force_and_moment_of_the_feet():
         np.testing.assert_array_equal(g[3:, 3 * i:3 * i + 3], skew(feet[i]))
     f = np.array([1.0, 2.0, 3.0, -1.0, 0.5, 2.0])
     np.testing.assert_allclose(g[3:] @ f, np.cross(feet[0], f[:3]) + np.cross(feet[1], f[3:]))
+
+
+def test_lab_sensors_stand_still_without_chatter():
+    """The HAA loops under the lab sensors' delay (see quad.foot_stiffness_y)."""
+    out = _run("quad-stance", {"sim.duration": 0.6, "quad.push_force": 0.0,
+                               "sensors.profile": "lab"})
+    s = out.result.signals
+    assert out.metrics["chatter_events"] == 0
+    for leg in ("FL", "FR", "HL", "HR"):
+        assert np.std(s[f"{leg}.foot.fz"][s["t"] > 0.2]) < 0.05 * MASS * G / 4

@@ -30,7 +30,9 @@ QUAD_KEYS: tuple[Key, ...] = (
     *_hdu_keys("haa"), *_hdu_keys("hip"), *_hdu_keys("knee"),
     Key("quad.foot_stiffness_x", 4e4, "N/m", "foot stiffness, leg x (the leg's default, see "
         "FOOT_STIFFNESS_NOTE)", 0.0, 1e8, lo_open=True),
-    Key("quad.foot_stiffness_y", 4e4, "N/m", "foot stiffness, outward", 0.0, 1e8, lo_open=True),
+    Key("quad.foot_stiffness_y", 2e5, "N/m", "foot stiffness, outward (through the HAA cylinder; "
+        "at 4e4 N/m the lab sensors' delay made the HAA loops oscillate: feet chatter, ground "
+        "force std 220 N; 1e5: 107 N; 2e5: 4 N; measured 2026-12-17)", 0.0, 1e8, lo_open=True),
     Key("quad.foot_stiffness_z", 4e4, "N/m", "foot stiffness, vertical", 0.0, 1e8, lo_open=True),
     Key("quad.foot_damping_x", 400.0, "N s/m", "foot damping, leg x", 0.0, 1e7),
     Key("quad.foot_damping_y", 400.0, "N s/m", "foot damping, outward", 0.0, 1e7),
