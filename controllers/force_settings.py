@@ -33,12 +33,26 @@ class ForceSettings:
     velocity_compensation: bool = setting(True, "", "add the valve command that supplies the "
                                           "flow A_p v_p the moving piston displaces, at the "
                                           "valve's current pressure drop (Boaventura 2012)")
+    compensation_lowpass: bool = setting(False, "", "low-pass the velocity the compensation "
+                                         "uses (`controllers.velocity_compensation`): for an "
+                                         "HDU that drives a light free load (the leg's links "
+                                         "in the air); the leg's default is true")
+    compensation_filter: float = setting(0.0, "Hz", "that low-pass's cut-off; 0: the rule, the "
+                                         "largest cut-off that drains less damping from a free "
+                                         "load's oil column than the leakage gives it", 0.0, 1e6)
     phase_margin: float = setting(60.0, "deg", "calibration: phase margin of the blocked-rod "
                                   "force loop at its crossover (sets the P gain)", 20.0, 85.0)
     integral: bool = setting(True, "", "calibration: a PI whose zero sits on the model's "
                              "leakage pole (k_i = k_p w_l: no slow tail); false: a P loop")
     design_delay: int = setting(1, "-", "calibration: control samples of I/O delay the loop is "
                                 "designed for (the lab sensors' one sample)", 0, 10)
+    design_velocity_filter: float = setting(0.0, "Hz", "calibration: the velocity the "
+                                            "compensation's filter is designed for: the low-pass "
+                                            "of the differentiated displacement; 0: a velocity "
+                                            "read directly (no filter needed). Default: the "
+                                            "sensors' (sensors.velocity_filter if "
+                                            "sensors.velocity_source = 'differentiated', else 0)",
+                                            0.0, 1e5)
     stiffness: float = setting(1e6, "N/m", "force-impedance: desired stiffness K in "
                                "F_d = K (x_r - x_p) + D (v_r - v_p) + F_ff", 0.0, 1e9)
     damping: float = setting(0.0, "N s/m", "force-impedance: desired damping D", 0.0, 1e8)

@@ -29,8 +29,10 @@ import math
 from controllers.base import Controller, ForceReference, HduMeasurement, Mode
 from controllers.force import ForceLoop
 from controllers.force_calibration import ForceGains, calibrate
+from controllers.filters import LowPass
 from controllers.force_settings import ForceSettings
 from controllers.valve_model import spool_for_flow, total_leakage
+from controllers.velocity_compensation import compensation_cutoff
 from legsim.hydraulics.params import HduParams
 
 
@@ -54,6 +56,12 @@ class ForceTracking(Controller):
                                            s.design_delay)
         self.loop = ForceLoop(self.gains.kp, self.gains.ki, model.command_max, dt)
         self.pressures = s.force_sensor == "pressures"
+        self.compensation_cutoff = math.inf
+        if s.compensation_lowpass:
+            self.compensation_cutoff = s.compensation_filter or compensation_cutoff(
+                model, dt, s.design_delay, s.design_velocity_filter)
+        self.v_filter = (LowPass(self.compensation_cutoff, dt)
+                         if math.isfinite(self.compensation_cutoff) else None)
         self.F_m = math.nan
 
     def measured_force(self, m: HduMeasurement) -> float:
@@ -65,11 +73,14 @@ class ForceTracking(Controller):
         if not self.settings.velocity_compensation:
             return 0.0
         a = self.model.piston_area
-        return spool_for_flow(self.model, a * v_p, F / a) / self.model.valve_gain
+        v = v_p if self.v_filter is None else self.v_filter(v_p)
+        return spool_for_flow(self.model, a * v, F / a) / self.model.valve_gain
 
     def reset(self, reference: ForceReference, measurement: HduMeasurement) -> None:
         """Empty the integrator; nothing tracked yet."""
         self.loop.reset()
+        if self.v_filter is not None:
+            self.v_filter.reset(measurement.v_p)
         self.x_D = math.nan
         self.F_d = reference.force
 

@@ -84,6 +84,9 @@ def resolve(flat: Mapping[str, Any], source: str = "", name: str = "") -> Config
     values.update(profile_defaults(rig, profile))  # a profile's values, then the given ones
     for k, v in flat.items():
         values[k] = keys[k].check(v)
+    if "controller.design_velocity_filter" in keys and \
+            "controller.design_velocity_filter" not in flat:
+        values["controller.design_velocity_filter"] = design_velocity_filter(values)
     cfg = Config(values, keys, source=source, name=name)
     _shared_checks(cfg)
     spec = rig_spec(rig)
@@ -100,6 +103,18 @@ def resolve(flat: Mapping[str, Any], source: str = "", name: str = "") -> Config
     cfg.record("model", ModelErrors)
     spec.validate(cfg)
     return cfg
+
+
+def design_velocity_filter(values: Mapping[str, Any]) -> float:
+    """The force school's ``design_velocity_filter`` default: the sensors' velocity [Hz].
+
+    ``sensors.velocity_filter`` for a differentiated velocity (an unfiltered difference:
+    the key's largest value), 0 for a velocity read directly
+    (`controllers.velocity_compensation`).
+    """
+    if values["sensors.velocity_source"] != "differentiated":
+        return 0.0
+    return values["sensors.velocity_filter"] or 1e5
 
 
 def _shared_checks(cfg: Config) -> None:

@@ -63,7 +63,14 @@ trapdoor) the 10 Hz filter let impedance control pump the hip cylinder's oil-col
 resonance with the leg's inertia into a 48 Hz limit cycle (0.15 m/s, +-13 MPa of load
 pressure, measured 2026-12-15); at 5 Hz it decays, and the drop's peak force changes by
 0.3 %. PAPER.md's feasibility study also found that velocity fed back through the
-position loop needs heavy filtering."""
+position loop needs heavy filtering. The force school's velocity compensation is
+low-passed (``compensation_lowpass``, at the cut-off of the rule in
+`controllers.velocity_compensation`: 8.5 Hz under the lab sensors, none under the ideal
+ones): with the lab's differentiated, delayed velocity it pumped the links' oil-column
+mode in the air (120 Hz, 0.42 m/s before touchdown in `leg-drop`; 0.006 m/s with it).
+The bench keeps it off: its rod is held by the load HDU, and there the low-pass's lag
+turns the lab release of Fig. 19 set 2 (K = 2e6 N/m, D = 1e5 N s/m) into a limit cycle
+(as no compensation does), measured 2026-12-17."""
 
 
 def _leg_hdu_keys(prefix: str) -> list[Key]:
@@ -119,6 +126,7 @@ LEG_KEYS: tuple[Key, ...] = (
 )
 """Every key of the leg, in the order ``scenario.toml`` lists them."""
 
-LEG_CONTROLLER_DEFAULTS = {"feedforward": False, "velocity_filter": 5.0}
+LEG_CONTROLLER_DEFAULTS = {"feedforward": False, "velocity_filter": 5.0,
+                           "compensation_lowpass": True}
 """``controller.*`` defaults of every leg scenario (``sim.model = "leg"``), by setting
 name; see FOOT_STIFFNESS_NOTE."""
