@@ -36,7 +36,8 @@ class ForceSettings:
     compensation_lowpass: bool = setting(False, "", "low-pass the velocity the compensation "
                                          "uses (`controllers.velocity_compensation`): for an "
                                          "HDU that drives a light free load (the leg's links "
-                                         "in the air); the leg's default is true")
+                                         "in the air: a leg applies it only there); the "
+                                         "leg's default is true")
     compensation_filter: float = setting(0.0, "Hz", "that low-pass's cut-off; 0: the rule, the "
                                          "largest cut-off that drains less damping from a free "
                                          "load's oil column than the leakage gives it", 0.0, 1e6)

@@ -27,9 +27,9 @@ from __future__ import annotations
 import math
 
 from controllers.base import Controller, ForceReference, HduMeasurement, Mode
+from controllers.filters import LowPass
 from controllers.force import ForceLoop
 from controllers.force_calibration import ForceGains, calibrate
-from controllers.filters import LowPass
 from controllers.force_settings import ForceSettings
 from controllers.valve_model import spool_for_flow, total_leakage
 from controllers.velocity_compensation import compensation_cutoff
@@ -46,6 +46,11 @@ class ForceTracking(Controller):
 
     Attributes:
         gains: The calibrated gains and their predicted loop figures.
+        compensation_cutoff: Cut-off of the compensation's velocity low-pass [Hz]
+            (``inf``: none; `controllers.velocity_compensation`).
+        free_load: The low-pass acts (the rule is for a free load: a leg sets this
+            false while its foot is on the ground, where the filtered velocity is taken
+            but the measured one used).
         F_m: The force the loop closed on at the last sample [N].
     """
 
@@ -63,6 +68,7 @@ class ForceTracking(Controller):
         self.v_filter = (LowPass(self.compensation_cutoff, dt)
                          if math.isfinite(self.compensation_cutoff) else None)
         self.F_m = math.nan
+        self.free_load = True  # the low-pass applies (a leg sets it in the air only)
 
     def measured_force(self, m: HduMeasurement) -> float:
         """The force the loop closes on [N]: load cell, or ``A_p (p_1 - p_2)``."""
@@ -73,7 +79,10 @@ class ForceTracking(Controller):
         if not self.settings.velocity_compensation:
             return 0.0
         a = self.model.piston_area
-        v = v_p if self.v_filter is None else self.v_filter(v_p)
+        v = v_p
+        if self.v_filter is not None:
+            v_f = self.v_filter(v_p)
+            v = v_f if self.free_load else v_p
         return spool_for_flow(self.model, a * v, F / a) / self.model.valve_gain
 
     def reset(self, reference: ForceReference, measurement: HduMeasurement) -> None:

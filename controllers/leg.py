@@ -126,6 +126,7 @@ class LegController(Controller):
         imp: FootImpedance,
         space: str,
         holding_forces: tuple[float, float] | None,
+        air_force: float = 10.0,
     ):
         """Build both HDU controllers.
 
@@ -142,12 +143,15 @@ class LegController(Controller):
             space: ``"foot"`` or ``"cylinder"`` (``leg.impedance_space``).
             holding_forces: Cylinder forces [N] that hold the reference posture under
                 the supported weight; None for no preload.
+            air_force: Measured vertical foot force [N] below which the foot is in the
+                air (the force school's compensation low-pass acts only there).
 
         Raises:
             ValueError: a foot reference out of reach.
         """
         self.geom = geom
         self.mode = mode
+        self.air_force = air_force
         q = lk.foot_ik(geom, *foot_ref)
         self.q_ref = q
         self.impedance = map_foot_impedance(geom, q[0], q[1], imp, space)
@@ -212,12 +216,16 @@ class LegController(Controller):
         Args:
             reference: Piston references without coupling (from `references`) [m].
             measurement: What each HDU's sensors read (hip, knee).
-            foot_force_z: Measured vertical foot force [N] (not used here).
+            foot_force_z: Measured vertical foot force [N]: below ``air_force`` the
+                force school's compensation low-pass acts (the links are a free load).
 
         Returns:
             Valve commands ``U_s`` (hip, knee) [V].
         """
         if self.force_school:
+            air = foot_force_z < self.air_force
+            for c in self.hdus:
+                c.free_load = air  # type: ignore[attr-defined]
             return self._update_force(reference, measurement)
         cr = self.cross
         mh, mk = measurement

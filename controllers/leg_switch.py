@@ -97,7 +97,7 @@ class SwitchingLegController(Controller):
         elif not self.on_ground and foot_force_z > self.touchdown_force:
             self.on_ground = True
         else:
-            return self.active.update(reference, measurement)
+            return self.active.update(reference, measurement, foot_force_z)
         self.switches += 1
         self.active.reset(reference, measurement)
-        return self.active.update(reference, measurement)
+        return self.active.update(reference, measurement, foot_force_z)

@@ -50,7 +50,15 @@ delay, 247 1/s at 219 Hz with one sample), above the oil-column frequency of
 the loads of both rigs (the leg's links: 50-130 Hz), so the rule, which
 asks it of any load, would be needlessly strict there.
 Below ``f_c`` the compensation acts fully; the force loop (crossover
-22 Hz) sees part of ``-k_h v_p`` again above it. The filter is the hardware
+22 Hz) sees part of ``-k_h v_p`` again above it, and that lag costs a loaded
+HDU's slow modes: on the bench (the rod held by the load HDU) the lab release
+of Fig. 19 set 2 (K = 2e6 N/m, D = 1e5 N s/m) becomes a limit cycle with the
+16.7 Hz low-pass (as without compensation), and the leg on the ground rings
+at 10 Hz for 0.3 s after a landing (foot-force std 19 N against 4.5 N). So
+the low-pass is used where the rule's premise holds, a free load: on the leg
+(``compensation_lowpass``, the leg's default) while the measured foot force
+is below ``leg.liftoff_force`` (`controllers.leg.LegController`); the bench
+keeps the unfiltered compensation. The filter is the hardware
 practice of compensating only in the band the velocity estimate is good
 for; the criterion and its numbers are ours.
 """

@@ -83,11 +83,14 @@ def leg_rows(data: dict) -> list[tuple[str, str, str]]:
     extra = []
     air = res.get(f"cylinder-lab-drop|{FORCE_LEG}|{soft:g}")
     novc = res.get(f"novc-lab-drop|{FORCE_LEG}|{soft:g}")
+    un = res.get(f"cylinder-unfiltered-lab-drop|{FORCE_LEG}|{soft:g}")
     if air is not None and novc is not None:
         extra.append((f"leg: largest piston speed in the air before the drop's touchdown at "
                       f"{soft:.0e} N/m, lab sensors [m/s]", "not run",
-                      f"{air['extra']['air_peak_speed']:.3f} (without velocity compensation "
-                      f"{novc['extra']['air_peak_speed']:.3f})"))
+                      f"{air['extra']['air_peak_speed']:.3f} (compensation low-passed by "
+                      "the rule; without the low-pass "
+                      + (f"{un['extra']['air_peak_speed']:.3f}, " if un else "")
+                      + f"without compensation {novc['extra']['air_peak_speed']:.3f})"))
     if "switch-lab|hybrid" in res:
         h, f, p = (res[f"switch-lab|{n}"] for n in ("hybrid", "force-impedance", "impedance"))
         extra.append(("leg: `leg-switch` (drop, lift-off, landing) under the lab sensors",

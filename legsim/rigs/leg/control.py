@@ -54,7 +54,7 @@ def leg_controller(cfg: Config, st: LegStatics, models: tuple[HduParams, HduPara
 
     def build(m, settings) -> LegController:
         return LegController(st.geom, m, settings, models, period, st.foot_ref, imp,
-                             s["impedance_space"], hold)
+                             s["impedance_space"], hold, s["liftoff_force"])
 
     ground = build(mode, cfg.record("controller", mode.settings))
     if s["swing_mode"] == "none":

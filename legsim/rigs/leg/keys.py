@@ -66,8 +66,11 @@ pressure, measured 2026-12-15); at 5 Hz it decays, and the drop's peak force cha
 position loop needs heavy filtering. The force school's velocity compensation is
 low-passed (``compensation_lowpass``, at the cut-off of the rule in
 `controllers.velocity_compensation`: 8.5 Hz under the lab sensors, none under the ideal
-ones): with the lab's differentiated, delayed velocity it pumped the links' oil-column
-mode in the air (120 Hz, 0.42 m/s before touchdown in `leg-drop`; 0.006 m/s with it).
+ones) while the foot is in the air (measured foot force below ``leg.liftoff_force``):
+with the lab's differentiated, delayed velocity the compensation pumped the links'
+oil-column mode in the air (120 Hz, 0.42 m/s before touchdown in `leg-drop`; 0.006 m/s
+with the low-pass). On the ground it is not used: there its lag made the landed leg ring
+at 10 Hz (foot-force std 19 N against 4.5 N over 0.6-0.7 s of `leg-switch`, lab sensors).
 The bench keeps it off: its rod is held by the load HDU, and there the low-pass's lag
 turns the lab release of Fig. 19 set 2 (K = 2e6 N/m, D = 1e5 N s/m) into a limit cycle
 (as no compensation does), measured 2026-12-17."""

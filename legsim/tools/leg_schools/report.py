@@ -136,42 +136,78 @@ def sensitivity_table(res: Results) -> list[str]:
             cells.append(f"{o['force_std']:.1f}{' still' if still(o) else ''}{_status(o)}")
         lines.append(f"| {school} | " + " | ".join(cells) + " |")
     for sc in study.SCHOOLS:
-        parts = []
-        for space in ("cylinder", "foot"):
-            o = res.get(f"{space}-lab-drop|{sc}|{k:g}")
-            if o is not None:
-                parts.append(
-                    f"in {space} space {o['status']}, largest piston speed in the air before "
-                    f"touchdown {o['extra']['air_peak_speed']:.3f} m/s, peak ground force "
-                    f"{o['peak_force']:.0f} N")
-        novc = res.get(f"novc-lab-drop|{sc}|{k:g}")
-        if len(parts) == 2 and novc is not None:
-            cyl = res[f"cylinder-lab-drop|{sc}|{k:g}"]["extra"]["air_peak_speed"]
-            off = novc["extra"]["air_peak_speed"]
-            plant = res[f"plantv-lab-drop|{sc}|{k:g}"]["extra"]["air_peak_speed"]
-            ideal = res[f"drop|{sc}|{k:g}"]["extra"]["air_peak_speed"]
-            verdict = (
-                f" With ideal sensors the pistons stay below {ideal:.3f} m/s in the air; "
-                f"under the lab sensors without velocity compensation, {off:.3f} m/s, and with "
-                f"it but the plant's velocity instead of the differentiated one, {plant:.3f} "
-                "m/s. "
-                + ("So the swing is the velocity compensation's: it feeds the velocity back "
-                   "positively to cancel the oil's natural velocity feedback, and the lab "
-                   "velocity (the position differentiated, low-passed at 100 Hz, one sample "
-                   "late) lags the light leg's motion in the air enough to make that feedback "
-                   "pump it; on the ground the stiff foot holds the leg still. What it would "
-                   "take: a velocity measured, not differentiated, less compensation in the "
-                   "air, or position control in the air (the hybrid, below)."
-                   if cyl > 10.0 * max(off, ideal, plant)
-                   else "The leg is held in the air either way."))
-            lines += ["", f"{sc}, `leg-drop` under the lab sensors: " + "; ".join(parts)
-                      + "." + verdict]
+        lines += lab_drop_lines(res, sc, k)
     same = [sc for sc in study.SCHOOLS
             if res[f"lab|{sc}|{k:g}"]["force_std"] == res[f"mismatch|{sc}|{k:g}"]["force_std"]]
     if same:
         lines += ["", "The model mismatch leaves " + ", ".join(same) + " bit for bit unchanged "
                   "(the same std to the last digit)."]
     return lines
+
+
+def _air(res: Results, name: str) -> str:
+    o = res[name]
+    st = "" if o["status"] == "completed" else f" ({o['status']})"
+    return f"{o['extra']['air_peak_speed']:.3f} m/s{st}"
+
+
+def _coarse(res: Results, name: str) -> str:
+    """A run's status, and why it diverged: the swing emptying a chamber at the coarse step."""
+    o = res[name]
+    if o["status"] == "completed":
+        return f"completes ({o['extra']['air_peak_speed']:.3f} m/s)"
+    return (f"{o['status']} ({o['message'][:60]}...): the swing empties a knee chamber to "
+            "the cavitation floor, which that step undershoots")
+
+
+def lab_drop_lines(res: Results, sc: str, k: float) -> list[str]:
+    """The force school's `leg-drop` under the lab sensors: the swing in the air and its cure."""
+    import math
+
+    from controllers.force_calibration import leakage_pole
+    from controllers.velocity_compensation import compensation_cutoff, damping_drain
+    from legsim.scenario.files import load_scenario
+
+    key = f"|{sc}|{k:g}"
+    if f"cylinder-lab-drop{key}" not in res or f"novc-lab-drop{key}" not in res:
+        return []
+    p = load_scenario("leg-drop", {}).hdu_params("knee")
+    fc = compensation_cutoff(p, 1e-3, 1, 100.0)
+    drain, f_drain = damping_drain(p, 1e-3, 1, 100.0, math.inf)
+    after, _ = damping_drain(p, 1e-3, 1, 100.0, fc)
+    parts = []
+    for space in ("cylinder", "foot"):
+        o = res[f"{space}-lab-drop{key}"]
+        parts.append(f"in {space} space {o['status']}, largest piston speed in the air before "
+                     f"touchdown {o['extra']['air_peak_speed']:.3f} m/s, peak ground force "
+                     f"{o['peak_force']:.0f} N")
+    un = {s_: res[f"{s_}-unfiltered-lab-drop{key}"]["extra"]["air_peak_speed"]
+          for s_ in ("cylinder", "foot")}
+    cyl = res[f"cylinder-lab-drop{key}"]["extra"]["air_peak_speed"]
+    return ["", (
+        f"{sc}, `leg-drop` under the lab sensors, the compensation's velocity low-passed at "
+        f"{fc:.1f} Hz (the leg's `compensation_lowpass`, the rule of "
+        "`controllers.velocity_compensation`): " + "; ".join(parts) + ". At the default "
+        f"1e-4 s step: cylinder space {_air(res, f'cylinder-coarse-lab-drop{key}')}, foot "
+        f"space {_air(res, f'foot-coarse-lab-drop{key}')}. Without that low-pass: cylinder "
+        f"space {_air(res, f'cylinder-unfiltered-lab-drop{key}')}, foot space "
+        f"{_air(res, f'foot-unfiltered-lab-drop{key}')}, foot space at 1e-4 s "
+        f"{_coarse(res, f'foot-coarse-unfiltered-lab-drop{key}')}. With "
+        f"ideal sensors (no low-pass: a velocity read directly) {_air(res, f'drop{key}')}; "
+        f"under the lab sensors without compensation {_air(res, f'novc-lab-drop{key}')}, with "
+        f"the plant's velocity {_air(res, f'plantv-lab-drop{key}')}. "
+        + (f"The unfiltered swing ({un['cylinder'] / max(cyl, 1e-9):.0f} times the "
+           "filtered one in cylinder space) is the links' oil-column mode in the air pumped by "
+           "the compensation: its velocity (the displacement differentiated, low-passed at "
+           "100 Hz, one sample late) and the valve lag it more than 180 deg from about 86 Hz "
+           f"on, where it drains up to {drain:.0f} 1/s of damping from that mode (at "
+           f"{f_drain:.0f} Hz) against the {leakage_pole(p):.0f} 1/s the leakage gives it; "
+           f"the low-pass cuts the drain to {after:.0f} 1/s. "
+           if un["cylinder"] > 10.0 * cyl else "The low-pass changes little here. ")
+        + ("Foot space keeps a smaller swing of its own (without compensation "
+           f"{_air(res, f'foot-novc-lab-drop{key}')}): its forces mix both HDUs' delayed, "
+           "differentiated velocities through J^T."
+           if res[f"foot-lab-drop{key}"]["extra"]["air_peak_speed"] > 3.0 * cyl else ""))]
 
 
 def switch_table(res: Results, kind: str = "switch") -> list[str]:

@@ -175,6 +175,19 @@ def tasks(weight: float) -> dict[str, tuple[str, dict[str, Any], float]]:
             for space in ("cylinder", "foot"):
                 out[f"{space}-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
                     "leg-drop", {**o, **LAB, "leg.impedance_space": space}, 0.0)
+            for space in ("cylinder", "foot"):
+                out[f"{space}-unfiltered-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                    "leg-drop", {**o, **LAB, "leg.impedance_space": space,
+                                 "controller.compensation_lowpass": False}, 0.0)
+                out[f"{space}-coarse-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                    "leg-drop", {**o, **LAB, "leg.impedance_space": space,
+                                 "sim.timestep": 1e-4}, 0.0)
+            out[f"foot-coarse-unfiltered-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                "leg-drop", {**o, **LAB, "leg.impedance_space": "foot", "sim.timestep": 1e-4,
+                             "controller.compensation_lowpass": False}, 0.0)
+            out[f"foot-novc-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
+                "leg-drop", {**o, **LAB, "leg.impedance_space": "foot",
+                             "controller.velocity_compensation": False}, 0.0)
             out[f"novc-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
                 "leg-drop", {**o, **LAB, "controller.velocity_compensation": False}, 0.0)
             out[f"plantv-lab-drop|{school}|{SENSITIVITY_STIFFNESS:g}"] = (
