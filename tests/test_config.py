@@ -69,7 +69,8 @@ def test_the_leg_declares_its_controller_defaults_once():
     assert leg["controller.feedforward"] is False and leg["controller.velocity_filter"] == 5.0
     assert bench["controller.feedforward"] is True and bench["controller.velocity_filter"] == 10.0
     assert resolve({"sim.model": "leg", "controller.feedforward": True})["controller.feedforward"]
-    assert RIGS["leg"].controller_defaults == {"feedforward": False, "velocity_filter": 5.0}
+    assert RIGS["leg"].controller_defaults == {"feedforward": False, "velocity_filter": 5.0,
+                                               "compensation_lowpass": True}
 
 
 def test_hip_and_knee_errors_surface_before_anything_is_built(monkeypatch):
