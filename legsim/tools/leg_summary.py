@@ -25,7 +25,7 @@ from legsim.resources import docs_output
 from legsim.run import run
 from legsim.scenario.files import load_scenario
 
-MODES = ("position", "stiffness", "impedance", "traditional-impedance")
+MODES = ("position", "stiffness", "impedance", "traditional-impedance", "force-impedance")
 PROFILES = ("ideal", "lab")
 STILL_WINDOW_S = (0.1, 0.4)
 """Stance window between the start and the first pulse [s]."""

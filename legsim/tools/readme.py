@@ -47,6 +47,15 @@ def leg_table() -> str:
                      if ln.startswith("|"))
 
 
+def quad_table() -> str:
+    """The table of ``docs/quadruped.md`` (written by ``python -m legsim.tools.quad_summary``)."""
+    path = SOURCE_ROOT / "docs" / "quadruped.md"
+    if not path.is_file():
+        return "(run `python -m legsim.tools.quad_summary`)"
+    return "\n".join(ln for ln in path.read_text(encoding="utf-8").splitlines()
+                     if ln.startswith("|"))
+
+
 def sensor_table() -> str:
     """The ``lab`` sensor profile with the source of each value (`legsim.sensors.params`)."""
     from legsim.scenario.schema import every_schema
@@ -109,6 +118,7 @@ GENERATORS: dict[str, Callable[[], str]] = {
     "reproduction": reproduction_table,
     "perf": perf_summary,
     "leg": leg_table,
+    "quad": quad_table,
     "sensors": sensor_table,
     "supply": supply_table,
 }
