@@ -67,6 +67,9 @@ class RigSpec:
         references: The kinds of reference its controllers can be given
             (`controllers.base.Mode.reference`): a mode of another kind is
             refused before anything is built.
+        shared_defaults: Defaults of shared keys (`legsim.scenario.schema.SHARED_KEYS`)
+            that differ on this rig, by full name (the quadruped's
+            ``supply.model = "shared"``).
     """
 
     name: str
@@ -80,3 +83,4 @@ class RigSpec:
     key_hints: Mapping[str, str] = field(default_factory=dict)
     sensor_profiles: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     references: tuple[str, ...] = ("position",)
+    shared_defaults: Mapping[str, Any] = field(default_factory=dict)

@@ -9,7 +9,9 @@ table of controller modes (`controllers.modes.MODES`):
 * the rig's keys (`legsim.rigs.spec.RigSpec.keys`);
 * the controller's keys, ``controller.<field>`` of the mode's settings record,
   with the rig's own defaults for some of them
-  (`legsim.rigs.spec.RigSpec.controller_defaults`).
+  (`legsim.rigs.spec.RigSpec.controller_defaults`);
+
+a rig may give shared keys its own defaults (`legsim.rigs.spec.RigSpec.shared_defaults`).
 """
 
 from __future__ import annotations
@@ -71,7 +73,11 @@ def controller_keys(rig: RigSpec, mode: str) -> list[Key]:
 def schema(rig: str, mode: str) -> dict[str, Key]:
     """The keys of a scenario on rig ``rig`` under controller mode ``mode``, by name."""
     spec = rig_spec(rig)
-    keys = [*SHARED_KEYS, *controller_keys(spec, mode), *spec.keys]
+    own = spec.shared_defaults
+    shared = [dataclasses.replace(k, default=k.check(own[k.name]),
+                                  doc=f"{k.doc} ({spec.name} default: {own[k.name]})")
+              if k.name in own else k for k in SHARED_KEYS]
+    keys = [*shared, *controller_keys(spec, mode), *spec.keys]
     return {k.name: k for k in keys}
 
 

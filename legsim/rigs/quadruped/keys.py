@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from legsim.config.key import Key, record_keys
-from legsim.hydraulics.params import HduParams
+from legsim.hydraulics.params import L_PER_MIN, HduParams
 from legsim.rigs.leg.keys import LEG_CONTROLLER_DEFAULTS, LEG_HDU_DEFAULTS
 
 HDU_SECTIONS = ("haa", "hip", "knee")
@@ -87,3 +87,14 @@ QUAD_CONTROLLER_DEFAULTS = {**LEG_CONTROLLER_DEFAULTS, "force_sensor": "pressure
 """``controller.*`` defaults of every quadruped scenario: the leg's (eq. (19) feedforward
 off, 5 Hz velocity filter, see FOOT_STIFFNESS_NOTE); the force school closes its loop on the
 chamber pressures (the robot has no rod load cells)."""
+
+QUAD_SUPPLY_DEFAULTS = {"supply.model": "shared", "supply.pump_flow_limit": 30.0 * L_PER_MIN}
+"""Shared keys' defaults on the quadruped: its twelve HDUs on one shared supply, with a
+30 l/min pump (10.5 kW at 21 MPa) instead of the supply's 20 l/min. Sizing, measured on
+quad-trot 2026-12-17 with the 20 l/min pump: standing, the twelve valves' null leakage
+draws 5.1 l/min; the forward trot at 0.5 m/s draws 19.6 l/min on average (peaks 27 l/min),
+so the 20 l/min pump ran at its limit 79 % of the forward trot and the supply sagged to
+19.2 MPa; 30 l/min is 1.5 times that mean draw, margin for a faster trot and pushes. No
+public figure of HyQReal's power unit was found. The accumulator keeps the supply's
+0.5 l (its oil covers the draw's peaks above the pump). The bench and the leg keep the
+ideal supply by default."""

@@ -15,8 +15,15 @@ Definitions (all from ``signals.npz``, sampled at the control rate):
   four feet's normal forces over the weight (standing: 1).
 * ``peak_ground_force_N``: largest sum of the normal forces; per foot
   ``FL.peak_ground_force_N``.
-* ``mean_hydraulic_power_W``: mean over the run of the sum of ``p_s Q`` over the
-  twelve HDUs (ideal supply; `legsim.rigs.quadruped.power.hydraulic_power`).
+* **Supply.** Shared (``supply.model = "shared"``, the default): the supply's
+  figures (`legsim.analysis.supply.supply_metrics`: minimum pressure at the P
+  ports and its ratio to the precharge, time below 0.8 of the set point, ...)
+  and ``mean_hydraulic_power_W``, the mean of the pump's ``p Q_pump``
+  (``supply.power``: what the power unit delivers; ``hdu_power_mean_W`` is the
+  HDUs' intake ``p_s Q_draw``). Ideal: ``mean_hydraulic_power_W`` is the mean
+  of the sum of ``p_s Q`` over the twelve HDUs at their constant
+  ``supply_pressure`` (`legsim.rigs.quadruped.power.hydraulic_power`).
+  ``hydraulic_power_source`` says which.
 * Forward motion, from the first sample where ``v_des`` reaches its final
   value (after the ramp) to the end: ``forward_speed_m_per_s`` (distance over
   time of the trunk's x), ``cost_of_transport`` = hydraulic energy over
@@ -31,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from legsim.analysis.stall import find_stalls, stall_events
+from legsim.analysis.supply import supply_metrics
 from legsim.rigs.leg.metrics import chatter_episodes, contact_transitions
 from legsim.rigs.quadruped.legs import LEG_NAMES
 from legsim.rigs.quadruped.power import hydraulic_power
@@ -97,6 +105,24 @@ def _stats(out: dict[str, Any], name: str, x: np.ndarray) -> None:
     out[f"{name}_max"] = float(np.max(x))
 
 
+def _power(rig: Any, s: dict[str, np.ndarray], out: dict[str, Any]) -> np.ndarray:
+    """The hydraulic power at each sample [W]; the supply's figures into ``out``.
+
+    Shared supply: the pump's ``p Q_pump``; ideal: the sum over the HDUs.
+    """
+    if "supply.p_s" in s:
+        cfg = rig.cfg
+        out.update(supply_metrics(s, cfg["supply.set_point"], cfg["supply.precharge"]))
+        out["hdu_power_mean_W"] = float(np.mean(s["supply.p_s"] * s["supply.Q_draw"]))
+        out["hydraulic_power_source"] = "shared supply: pump p Q_pump"
+        power = s["supply.power"]
+    else:
+        out["hydraulic_power_source"] = "ideal supply: sum of supply_pressure Q_s per HDU"
+        power = hydraulic_power(rig.params, s)
+    out["mean_hydraulic_power_W"] = float(np.mean(power))
+    return power
+
+
 def quad_metrics(rig: Any, s: dict[str, np.ndarray]) -> dict[str, Any]:
     """Figures of a quadruped run for metrics.json (definitions in the module docstring)."""
     t = s["t"]
@@ -136,8 +162,7 @@ def quad_metrics(rig: Any, s: dict[str, np.ndarray]) -> dict[str, Any]:
         out[f"{n}.pressure_min_pa"] = float(min(np.min(s[f"{n}.p_1"]), np.min(s[f"{n}.p_2"])))
         out[f"{n}.pressure_max_pa"] = float(max(np.max(s[f"{n}.p_1"]), np.max(s[f"{n}.p_2"])))
     out["stall_events"] = stalls
-    power = hydraulic_power(rig.params, s)
-    out["mean_hydraulic_power_W"] = float(np.mean(power))
+    power = _power(rig, s, out)
     w = _forward_window(s)
     out["forward_speed_m_per_s"] = math.nan
     out["cost_of_transport"] = math.nan

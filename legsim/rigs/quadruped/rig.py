@@ -1,10 +1,11 @@
 """The hydraulic quadruped as a `Rig`: twelve HDUs, the whole-body layer, its scenarios.
 
 One `HduActuator` per cylinder (``FL.haa``, ``FL.hip``, ``FL.knee``, ...) in
-one list, in qpos order, coupled through `legsim.sim.coupling`; each takes
-its supply pressure from its own parameters (an ideal supply): a shared
-supply replaces ``HduParams.supply_pressure`` per step in the coupling's
-list. Each HDU runs the cylinder-space controller of ``controller.mode``
+one list, in qpos order, coupled through `legsim.sim.coupling`, all twelve
+fed by one shared supply (``supply.model = "shared"``, the quadruped's
+default; `legsim.rigs.supply.attach_supply`, attached once the HDUs have
+their start states) or each at its own ``supply_pressure`` (``"ideal"``).
+Each HDU runs the cylinder-space controller of ``controller.mode``
 (`controllers.quadruped.joints.QuadJoints`), driven by the whole-body layer
 (`controllers.quadruped.whole_body.WholeBody`).
 
@@ -39,6 +40,7 @@ from legsim.rigs.quadruped.model import scene_path
 from legsim.rigs.quadruped.sensing import QuadSensing, foot_forces
 from legsim.rigs.quadruped.signals import HDU_NAMES, QUAD_SIGNALS
 from legsim.rigs.quadruped.statics import QuadStatics, home_pose, quad_statics
+from legsim.rigs.supply import attach_supply
 from legsim.sim.coupling import Coupling, bind_cylinder
 from legsim.sim.events import SimulationDiverged, check_finite
 from legsim.sim.loop import Rig
@@ -87,6 +89,7 @@ class QuadrupedRig(Rig):
         self.loss_time = s["leg_loss_time"]
         self.sensing = QuadSensing(cfg, model_of(scene_path()))
         self._start()
+        self.supply = attach_supply(cfg, self.coupling, self.hdus)
         self.body = WholeBody(self.legs, whole_body_settings(cfg, st, self.standing_height),
                               self.body_every / rate)
         self._reset_controllers()

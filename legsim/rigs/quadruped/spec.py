@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 from legsim.config.record import Config
-from legsim.rigs.quadruped.keys import HDU_SECTIONS, QUAD_CONTROLLER_DEFAULTS, QUAD_KEYS
+from legsim.rigs.quadruped.keys import (
+    HDU_SECTIONS,
+    QUAD_CONTROLLER_DEFAULTS,
+    QUAD_KEYS,
+    QUAD_SUPPLY_DEFAULTS,
+)
 from legsim.rigs.spec import RigSpec
 
 
@@ -48,4 +53,5 @@ RIG = RigSpec(
     key_hints={"leg": "quad.* (the quadruped's scenario keys)", "hdu": "haa.*, hip.* or knee.*",
                "load": "quad.push_force", "load_hdu": "haa.*, hip.* or knee.*"},
     references=("position", "force"),
+    shared_defaults=QUAD_SUPPLY_DEFAULTS,
 )
