@@ -132,3 +132,56 @@ def test_lab_sensors_stand_still_without_chatter():
     assert out.metrics["chatter_events"] == 0
     for leg in ("FL", "FR", "HL", "HR"):
         assert np.std(s[f"{leg}.foot.fz"][s["t"] > 0.2]) < 0.05 * MASS * G / 4
+
+
+def test_supply_sags_while_the_twelve_hdus_draw_more_than_the_pump_and_recovers():
+    """The drop on a deliberately small supply: a 7 l/min pump, a 0.1 l accumulator.
+
+    Standing, the twelve valves' leakage draws about 5 l/min; the landing (touchdown at
+    0.25 s) draws over 10 l/min for about 0.1 s, more than the pump's 7 l/min: the pump
+    runs at full flow and the accumulator gives the rest, so the supply falls by more than
+    10 % of its set point; after, the pump refills it and it returns to the rest state of
+    the draw, ``p_set - band Q_draw / Q_max`` (`steady_pressure`). Volume balance per control
+    period T (backward Euler, the draw held): ``V(p_k+1) - V(p_k) = T (Q_pump,k+1 - Q_draw,k)``
+    with ``V`` the stored volume (`stored_volume`) of the recorded node pressure.
+    """
+    from legsim.hydraulics.params import L_PER_MIN
+    from legsim.hydraulics.supply import steady_pressure, stored_volume
+    from legsim.rigs.supply import supply_params
+
+    cfg = load_scenario("quad-drop", {"sim.duration": 1.0, "supply.gas_volume": 0.1e-3,
+                                      "supply.pump_flow_limit": 7.0 * L_PER_MIN})
+    out = run(cfg, None, rrd=False)
+    assert out.result.status == "completed", out.result.message
+    s, m, sp = out.result.signals, out.metrics, supply_params(cfg)
+    t, p_s, node = s["t"], s["supply.p_s"], s["supply.p"]
+    q_pump, q_draw = s["supply.Q_pump"], s["supply.Q_draw"]
+    hdus = [f"{leg}.{j}" for leg in ("FL", "FR", "HL", "HR") for j in ("haa", "hip", "knee")]
+    assert q_draw == pytest.approx(sum(s[f"{n}.Q_s"] for n in hdus), rel=1e-12)
+    p_band = sp.set_point - sp.regulation_band
+    # in the air: within the pump's band (the pump covers the draw, brief peaks included)
+    assert (node[t < 0.2] > p_band).all()
+    # the landing: the draw exceeds the full pump flow until the minimum
+    i_min = int(np.argmin(p_s))
+    i_td = int(np.searchsorted(t, 0.25))
+    over = slice(i_td, i_min)
+    print(f"landing: mean draw {q_draw[over].mean() / L_PER_MIN:.2f} l/min, peak "
+          f"{q_draw.max() / L_PER_MIN:.2f}, pump {sp.pump_flow_limit / L_PER_MIN:g} l/min; "
+          f"min p_s {p_s[i_min] / 1e6:.2f} MPa at {t[i_min]:.3f} s")
+    assert q_draw[over].mean() > sp.pump_flow_limit
+    assert q_pump[i_min] == pytest.approx(sp.pump_flow_limit, rel=1e-12)  # below the band
+    assert p_s[i_min] < 0.9 * sp.set_point  # fell by more than 10 % of the set point
+    assert p_s[i_min] > sp.precharge  # the accumulator did not empty
+    assert m["supply_pressure_min_pa"] == p_s[i_min]
+    assert not m["fall"]
+    # recovered: at the last 0.1 s the node is at the draw's rest pressure within 20 kPa
+    end = t > 0.9
+    p_rest = np.array([steady_pressure(q, sp) for q in q_draw[end]])
+    print(f"end: {np.max(np.abs(node[end] - p_rest)):.0f} Pa from the rest state")
+    assert node[end] == pytest.approx(p_rest, abs=2e4)
+    # volume balance, each period and over the run, to round-off
+    period = 1.0 / cfg["sim.control_rate"]
+    v = np.array([stored_volume(p, sp) for p in node])
+    net = period * (q_pump[1:] - q_draw[:-1])
+    assert np.diff(v) == pytest.approx(net, abs=1e-12)
+    assert v[-1] - v[0] == pytest.approx(net.sum(), abs=1e-11)  # of 2.3e-5 m^3 stored
