@@ -1,4 +1,5 @@
-"""The quadruped's recording: twelve cylinders, four ground-reaction arrows, a tab per leg."""
+"""The quadruped's recording: twelve cylinders, four ground-reaction arrows, a tab per leg and
+the supply's."""
 
 import os
 
@@ -24,6 +25,10 @@ def test_recording_has_every_cylinder_arrow_and_leg_tab(tmp_path):
         assert f"/scene/ground_reaction/{leg}" in paths
         assert f"/plots/{leg}/force/{leg}_foot_fz" in paths
     assert "/scene/hole" in paths and "/events" in paths
+    for sig in ("p_s", "Q_pump", "Q_draw", "power"):  # the shared supply, the default
+        assert any(p.startswith("/plots/supply/") and p.endswith(f"supply_{sig}") for p in paths)
     layout = QuadAnalysis(cfg).layout()
-    assert [name for name, _ in layout.plot_tabs] == ["FL", "FR", "HL", "HR"]
+    assert [name for name, _ in layout.plot_tabs] == ["supply", "FL", "FR", "HL", "HR"]
+    ideal = QuadAnalysis(load_scenario("quad-stance", {"supply.model": "ideal"})).layout()
+    assert [name for name, _ in ideal.plot_tabs] == ["FL", "FR", "HL", "HR"]
     assert blueprint(layout) is not None

@@ -262,3 +262,17 @@ def test_supply_keys_are_checked(run_flat):
     with pytest.raises(ConfigError, match="one tank"):
         run_flat({"sim.model": "bench", "supply.model": "shared",
                   "supply.return_pressure": 1e5})
+
+
+def test_a_shared_supply_gets_a_supply_tab_in_the_recording():
+    from legsim.rigs.spec import rig_spec
+    from legsim.scenario.files import load_scenario
+
+    for name in ("bench-position-step", "leg-stance"):
+        for model, tabs in (("ideal", []), ("shared", ["supply"])):
+            cfg = load_scenario(name, {"supply.model": model})
+            layout = rig_spec(cfg.rig).analysis(cfg).layout()
+            assert [n for n, _ in layout.plot_tabs] == tabs
+            if tabs:
+                signals = {s.signal for g in layout.plot_tabs[0][1] for s in g.series}
+                assert {"supply.p_s", "supply.Q_pump", "supply.Q_draw", "supply.power"} <= signals

@@ -49,5 +49,7 @@ class BenchAnalysis(RigAnalysis):
     def layout(self) -> Any:
         """See `legsim.rigs.bench.recording.bench_layout`."""
         from legsim.rigs.bench.recording import bench_layout  # imports rerun: only to record
+        from legsim.rigs.supply_recording import with_supply_tab
 
-        return bench_layout(self.params, model_of(BENCH_SCENE), self.x_offset)
+        return with_supply_tab(bench_layout(self.params, model_of(BENCH_SCENE), self.x_offset),
+                               self.cfg)

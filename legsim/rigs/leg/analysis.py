@@ -69,5 +69,6 @@ class LegAnalysis(RigAnalysis):
     def layout(self) -> Any:
         """See `legsim.rigs.leg.recording.leg_layout`."""
         from legsim.rigs.leg.recording import leg_layout  # imports rerun: only to record
+        from legsim.rigs.supply_recording import with_supply_tab
 
-        return leg_layout(self)
+        return with_supply_tab(leg_layout(self), self.cfg)

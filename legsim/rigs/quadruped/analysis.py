@@ -70,5 +70,6 @@ class QuadAnalysis(RigAnalysis):
     def layout(self) -> Any:
         """See `legsim.rigs.quadruped.recording.quad_layout`."""
         from legsim.rigs.quadruped.recording import quad_layout  # imports rerun
+        from legsim.rigs.supply_recording import with_supply_tab
 
-        return quad_layout(self)
+        return with_supply_tab(quad_layout(self), self.cfg)
