@@ -265,8 +265,8 @@ def test_supply_keys_are_checked(run_flat):
 
 
 def test_a_shared_supply_gets_a_supply_tab_in_the_recording():
-    from legsim.rigs.spec import rig_spec
     from legsim.scenario.files import load_scenario
+    from legsim.scenario.schema import rig_spec
 
     for name in ("bench-position-step", "leg-stance"):
         for model, tabs in (("ideal", []), ("shared", ["supply"])):
