@@ -25,7 +25,7 @@ def supply_plots(cfg: Config) -> tuple[PlotGroup, ...]:
         PlotGroup(f"Supply pressure [MPa] (set point {ps / 1e6:g}, precharge {pre / 1e6:g})",
                   "plots/supply/pressure", (
                       Series("supply.p_s", "p_s at the P ports [MPa]", 1e-6, BLUE),
-                      Series("supply.p", "pump node [MPa]", 1e-6, GREY))),
+                      Series("supply.p", "pump node [MPa]", 1e-6, GREY)), min_span=1.0),
         PlotGroup(f"Supply flows [l/min] (pump limit "
                   f"{cfg['supply.pump_flow_limit'] / L_PER_MIN:g})", "plots/supply/flow", (
                       Series("supply.Q_draw", "Q_draw, the HDUs [l/min]", 1.0 / L_PER_MIN, RED),

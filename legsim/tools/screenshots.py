@@ -1,9 +1,10 @@
 """Regenerate the README's screenshots (``python -m legsim.tools.screenshots``).
 
-Runs each scenario of :data:`SHOTS` into ``runs/screenshots/<scenario>/``, takes
-``legsim snapshot`` of it at its most telling moment in the real Rerun viewer
-(headless), and writes the whole viewer, downscaled to :data:`WIDTH_PX` and
-reduced to a palette, to ``docs/screenshots/<scenario>.png``. The pictures are
+Runs each scenario of :data:`SHOTS` into ``runs/screenshots/<name>/``, takes
+``legsim snapshot`` of it at its most telling moment (or a given time, with a given
+plot tab shown) in the real Rerun viewer (headless), and writes the whole viewer,
+downscaled to :data:`WIDTH_PX` and reduced to a palette, to
+``docs/screenshots/<name>.png``. The pictures are
 never edited by hand; the run directories stay, so
 ``rerun runs/screenshots/<scenario>/recording.rrd`` opens the same recording.
 """
@@ -11,14 +12,53 @@ never edited by hand; the run directories stay, so
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from legsim.resources import docs_output
 
-SHOTS: tuple[str, ...] = ("leg-drop", "bench-impedance-release", "bench-release-stall")
-"""Scenarios shown in the README, in order."""
+
+@dataclass(frozen=True)
+class Shot:
+    """One README picture.
+
+    Attributes:
+        scenario: The scenario run.
+        name: The picture's and run's name (``docs/screenshots/<name>.png``).
+        overrides: Keys changed from the scenario's file (a shorter run).
+        time_s: Where the time cursor stands [s]; None: the run's telling moment
+            (`legsim.viewer.run_snapshot.telling_moment`).
+        tab: The plot tab shown (the recording is rewritten with it active), or None
+            for the main one.
+    """
+
+    scenario: str
+    name: str = ""
+    overrides: tuple[tuple[str, Any], ...] = ()
+    time_s: float | None = None
+    tab: str | None = None
+
+    @property
+    def file(self) -> str:
+        """The picture's and run directory's name."""
+        return self.name or self.scenario
+
+
+_TROT = (("sim.duration", 5.0), ("quad.speed_time", 1.0))
+"""The README's trot: 1 s in place, then forward (0.5 m/s after a 1 s ramp) to 5 s."""
+
+SHOTS: tuple[Shot, ...] = (
+    Shot("leg-drop"), Shot("bench-impedance-release"), Shot("bench-release-stall"),
+    Shot("quad-drop"),
+    Shot("quad-trot", "quad-trot-supply", _TROT, 4.0, "supply"),
+    Shot("quad-trot", "quad-trot-FL", _TROT, 4.0, "FL"),
+)
+"""Pictures shown in the README, in order (runs with the same scenario and overrides are
+run once)."""
 
 WINDOW_PX = (1600, 900)
 """Viewer size (width, height) [px]."""
@@ -56,12 +96,28 @@ def shrink(src: Path, dst: Path, width: int = WIDTH_PX, colours: int = COLOURS) 
     return dst
 
 
+def _tab_recording(run_dir: Path, cfg: Any, tab: str) -> Path:
+    """``run_dir/recording-<tab>.rrd``: the run's recording with plot tab ``tab`` active."""
+    import numpy as np
+
+    from legsim.run import analyse
+    from legsim.scenario.schema import rig_spec
+    from legsim.viewer.recording import write_recording
+
+    with np.load(run_dir / "signals.npz") as npz:
+        signals = {k: npz[k] for k in npz.files}
+    a = analyse(lambda: rig_spec(cfg.rig).analysis(cfg), signals)
+    path = run_dir / f"recording-{tab}.rrd"
+    write_recording(path, signals, a.events, dataclasses.replace(a.layout(), active_tab=tab))
+    return path
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run, snapshot and shrink every scenario of :data:`SHOTS`; returns the exit code."""
+    """Run, snapshot and shrink every picture of :data:`SHOTS`; returns the exit code."""
     from legsim.run import run as run_scenario
     from legsim.scenario.files import load_scenario
-    from legsim.viewer.run_snapshot import snapshot_run
-    from legsim.viewer.snapshot import SnapshotError
+    from legsim.viewer.run_snapshot import load_run, telling_moment
+    from legsim.viewer.snapshot import SnapshotError, snapshot
 
     p = argparse.ArgumentParser(prog="python -m legsim.tools.screenshots", description=__doc__)
     p.add_argument("--out", type=Path, default=None,
@@ -72,20 +128,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.out is None:
         return 2
     args.out.mkdir(parents=True, exist_ok=True)
-    for name in SHOTS:
-        run = args.runs / name
-        outcome = run_scenario(load_scenario(name), run)
-        if outcome.exit_code:
-            print(f"error: {name}: {outcome.result.message}", file=sys.stderr)
-            return outcome.exit_code
+    done: dict[tuple[str, tuple[tuple[str, Any], ...]], Path] = {}
+    for shot in SHOTS:
+        key = (shot.scenario, shot.overrides)
+        cfg = load_scenario(shot.scenario, dict(shot.overrides))
+        run = done.get(key)
+        if run is None:
+            run = args.runs / shot.file
+            outcome = run_scenario(cfg, run)
+            if outcome.exit_code:
+                print(f"error: {shot.file}: {outcome.result.message}", file=sys.stderr)
+                return outcome.exit_code
+            done[key] = run
+        rrd, metrics, signals = load_run(run)
+        if shot.tab is not None:
+            rrd = _tab_recording(run, cfg, shot.tab)
+        t = shot.time_s if shot.time_s is not None else telling_moment(metrics, signals).time_s
+        shots = run / "snapshots" / shot.file
         try:
-            snapshot_run(run, None, None, WINDOW_PX, 60.0)
+            snapshot(rrd, shots, time_s=t, window_size=WINDOW_PX, timeout_s=60.0)
         except SnapshotError as e:
-            print(f"error: {name}: snapshot failed: {e}", file=sys.stderr)
+            print(f"error: {shot.file}: snapshot failed: {e}", file=sys.stderr)
             return 4
-        png = shrink(run / "snapshots" / "viewer.png", args.out / f"{name}.png")
-        print(f"{png} ({png.stat().st_size / 1e3:.0f} KB); open it: rerun "
-              f"{run / 'recording.rrd'}")
+        png = shrink(shots / "viewer.png", args.out / f"{shot.file}.png")
+        print(f"{png} ({png.stat().st_size / 1e3:.0f} KB); open it: rerun {rrd}")
     return 0
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import os
 import uuid
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -55,11 +55,15 @@ class PlotGroup:
         title: View title with its unit.
         entity: Entity path of the view's origin.
         series: The signals it shows.
+        min_span: Smallest y span shown, in the plotted unit, or None: a nearly
+            constant signal (the roll of a symmetric drop, 1e-13 deg) is shown over
+            this span about its middle, not magnified to its round-off.
     """
 
     title: str
     entity: str
     series: tuple[Series, ...]
+    min_span: float | None = None
 
 
 SceneWriter = Callable[[rr.RecordingStream, dict[str, np.ndarray], rr.TimeColumn], None]
@@ -86,6 +90,8 @@ class RecordingLayout:
             plots top to bottom), e.g. one tab per leg; empty: no tabs.
         track: Entity the 3D camera follows (e.g. ``"/scene/trunk"`` of a walking
             robot), or None for a fixed camera.
+        active_tab: The tab shown first (a name of ``plot_tabs`` or ``"main"``), or
+            None for the main one.
     """
 
     plots: tuple[PlotGroup, ...]
@@ -97,6 +103,7 @@ class RecordingLayout:
     plot_row_shares: tuple[float, ...] | None = None
     plot_tabs: tuple[tuple[str, tuple[PlotGroup, ...]], ...] = ()
     track: str | None = None
+    active_tab: str | None = None
 
     @property
     def all_plots(self) -> tuple[PlotGroup, ...]:
@@ -108,21 +115,41 @@ EVENT_MARKER_GAP_S = 0.05
 """Smallest time between two event markers on a plot [s]; the event log keeps every event."""
 
 
-def _plot_view(g: PlotGroup) -> rrb.TimeSeriesView:
+def y_range(g: PlotGroup, signals: Mapping[str, np.ndarray]) -> tuple[float, float] | None:
+    """The y range of a plot with a ``min_span`` whose data span less; else None."""
+    if g.min_span is None:
+        return None
+    vals = [signals[s.signal] * s.scale for s in g.series if s.signal in signals]
+    vals = [v[np.isfinite(v)] for v in vals]
+    vals = [v for v in vals if v.size]
+    if not vals:
+        return None
+    lo, hi = min(float(v.min()) for v in vals), max(float(v.max()) for v in vals)
+    if hi - lo >= g.min_span:
+        return None
+    mid = 0.5 * (lo + hi)
+    return mid - 0.5 * g.min_span, mid + 0.5 * g.min_span
+
+
+def _plot_view(g: PlotGroup, signals: Mapping[str, np.ndarray] | None) -> rrb.TimeSeriesView:
     # Legend top right: the start of a run (drop, step, release) is what one looks at.
+    r = None if signals is None else y_range(g, signals)
     return rrb.TimeSeriesView(origin=g.entity, name=g.title,
-                              plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.RightTop))
+                              plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.RightTop),
+                              axis_y=None if r is None else rrb.ScalarAxis(range=r))
 
 
-def blueprint(layout: RecordingLayout) -> rrb.Blueprint:
+def blueprint(layout: RecordingLayout,
+              signals: Mapping[str, np.ndarray] | None = None) -> rrb.Blueprint:
     """The default blueprint: 3D view and event log left, plots right.
 
     The 3D view has a light background (dark MuJoCo bodies stay visible) and the
     camera ``layout.eye``; the event log shows time, level and text (every event
     is under ``/events``, so the entity column says nothing); the plots fill
-    ``layout.plot_columns`` columns with their legends in the top-right corner.
+    ``layout.plot_columns`` columns with their legends in the top-right corner;
+    with ``signals``, the plots with a ``min_span`` get their y range (`y_range`).
     """
-    views = [_plot_view(g) for g in layout.plots]
+    views = [_plot_view(g, signals) for g in layout.plots]
     n = max(1, layout.plot_columns)
     rows = [views[i:i + n] for i in range(0, len(views), n)]
     right = rrb.Vertical(*[r[0] if len(r) == 1 else rrb.Horizontal(*r) for r in rows],
@@ -130,8 +157,9 @@ def blueprint(layout: RecordingLayout) -> rrb.Blueprint:
                          else list(layout.plot_row_shares))
     if layout.plot_tabs:
         right = rrb.Tabs(rrb.Vertical(right, name="main"),
-                         *[rrb.Vertical(*[_plot_view(g) for g in gs], name=name)
-                           for name, gs in layout.plot_tabs])
+                         *[rrb.Vertical(*[_plot_view(g, signals) for g in gs], name=name)
+                           for name, gs in layout.plot_tabs],
+                         active_tab=layout.active_tab)
     left = rrb.Vertical(
         rrb.Spatial3DView(
             origin="/scene", name=layout.scene_title,
@@ -218,7 +246,7 @@ def write_recording(
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
     rec = rr.RecordingStream(application_id, recording_id=str(uuid.uuid4()))
     try:
-        rec.save(str(tmp), default_blueprint=blueprint(layout))
+        rec.save(str(tmp), default_blueprint=blueprint(layout, signals))
         t = signals["t"]
         if t.size:
             times = rr.TimeColumn(TIMELINE, duration=t)

@@ -58,7 +58,8 @@ def telling_moment(metrics: Mapping[str, Any], signals: Mapping[str, np.ndarray]
 
     In order of preference:
 
-    1. a leg run (signal ``foot_force_z`` with some contact): the time of the peak ground
+    1. a leg run (signal ``foot_force_z`` with some contact), or a run with several feet
+       (signals ``<leg>.foot.fz``, the quadruped): the time of the peak (total) ground
        reaction;
     2. a load release (event ``release``): the release time + :data:`RELEASE_LAG_S`;
     3. a reference step (event ``reference_step``): the step time + the rise time
@@ -92,6 +93,9 @@ def telling_moment(metrics: Mapping[str, Any], signals: Mapping[str, np.ndarray]
         return min(max(x, t0), t1)
 
     force = signals.get("foot_force_z")
+    feet = [k for k in signals if k.endswith(".foot.fz")]
+    if force is None and feet:
+        force = sum(np.asarray(signals[k], dtype=float) for k in feet)
     if force is not None and t.size and np.size(force) == t.size:
         f = np.asarray(force, dtype=float)
         if np.nanmax(f) > 0.0:

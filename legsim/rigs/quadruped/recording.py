@@ -73,7 +73,7 @@ def _eye(rig: Any) -> tuple[tuple[float, float, float], tuple[float, float, floa
     """
     sec = rig.section
     if sec["gait"] != "trot":
-        return (1.2, -2.4, 1.2), (0.3, 0.0, 0.35)
+        return (1.0, -1.9, 0.95), (0.0, 0.0, 0.35)
     span = max(1.0, abs(sec["speed"]) * max(0.0, rig.cfg["sim.duration"] - sec["speed_time"]))
     mid = 0.5 * span if sec["speed"] >= 0 else -0.5 * span
     return (mid + 0.2 * span, -1.1 * span - 1.5, 0.45 * span + 0.8), (mid, 0.0, 0.3)
@@ -122,16 +122,16 @@ def quad_layout(rig: Any) -> RecordingLayout:
     plots = (
         PlotGroup("Trunk height [mm]", "plots/trunk/height", (
             Series("trunk.z", "trunk z [mm]", 1e3, BLUE),
-            Series("est.height", "estimate [mm]", 1e3, GREY))),
+            Series("est.height", "estimate [mm]", 1e3, GREY)), min_span=20.0),
         PlotGroup("Trunk attitude [deg]", "plots/trunk/attitude", (
             Series("trunk.roll", "roll [deg]", 180.0 / np.pi, BLUE),
             Series("trunk.pitch", "pitch [deg]", 180.0 / np.pi, ORANGE),
-            Series("trunk.yaw", "yaw [deg]", 180.0 / np.pi, GREY))),
+            Series("trunk.yaw", "yaw [deg]", 180.0 / np.pi, GREY)), min_span=2.0),
         PlotGroup("Trunk speed [m/s]", "plots/trunk/speed", (
             Series("trunk.vx", "v_x [m/s]", 1.0, BLUE),
             Series("est.vx", "v_x estimate [m/s]", 1.0, GREY),
             Series("v_des", "v_x reference [m/s]", 1.0, GREEN),
-            Series("trunk.vy", "v_y [m/s]", 1.0, ORANGE))),
+            Series("trunk.vy", "v_y [m/s]", 1.0, ORANGE)), min_span=0.2),
         PlotGroup("Ground forces, z [N]", "plots/trunk/ground", tuple(
             Series(f"{n}.foot.fz", f"{n} f_z [N]", 1.0, c)
             for n, c in zip(LEG_NAMES, (BLUE, ORANGE, GREEN, PURPLE), strict=True))
