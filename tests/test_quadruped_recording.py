@@ -32,3 +32,20 @@ def test_recording_has_every_cylinder_arrow_and_leg_tab(tmp_path):
     ideal = QuadAnalysis(load_scenario("quad-stance", {"supply.model": "ideal"})).layout()
     assert [name for name, _ in ideal.plot_tabs] == ["FL", "FR", "HL", "HR"]
     assert blueprint(layout) is not None
+
+
+def test_a_nearly_constant_plot_is_shown_over_its_smallest_span():
+    import numpy as np
+    import pytest
+
+    from legsim.viewer.recording import PlotGroup, RecordingLayout, Series, y_range
+
+    g = PlotGroup("roll [deg]", "plots/roll", (Series("roll", "roll", 2.0),), min_span=2.0)
+    flat = {"roll": np.array([1e-13, -1e-13, 3e-14])}  # a symmetric drop's round-off
+    assert y_range(g, flat) == pytest.approx((-1.0, 1.0), abs=1e-12)
+    assert y_range(g, {"roll": np.array([0.0, 1.5])}) is None  # spans 3 (scaled): as is
+    layout = RecordingLayout(plots=(g,), scene=lambda *a: None,
+                             plot_tabs=(("supply", (g,)),), active_tab="supply")
+    assert blueprint(layout, flat) is not None
+    with pytest.raises(ValueError, match="not a tab"):
+        blueprint(RecordingLayout(plots=(g,), scene=lambda *a: None, active_tab="FL"))

@@ -25,7 +25,7 @@ def supply_plots(cfg: Config) -> tuple[PlotGroup, ...]:
         PlotGroup(f"Supply pressure [MPa] (set point {ps / 1e6:g}, precharge {pre / 1e6:g})",
                   "plots/supply/pressure", (
                       Series("supply.p_s", "p_s at the P ports [MPa]", 1e-6, BLUE),
-                      Series("supply.p", "pump node [MPa]", 1e-6, GREY)), min_span=1.0),
+                      Series("supply.p", "pump node [MPa]", 1e-6, GREY)), min_span=4.0),
         PlotGroup(f"Supply flows [l/min] (pump limit "
                   f"{cfg['supply.pump_flow_limit'] / L_PER_MIN:g})", "plots/supply/flow", (
                       Series("supply.Q_draw", "Q_draw, the HDUs [l/min]", 1.0 / L_PER_MIN, RED),
@@ -33,7 +33,7 @@ def supply_plots(cfg: Config) -> tuple[PlotGroup, ...]:
         PlotGroup("Hydraulic power [kW]", "plots/supply/power", (
             Series("supply.power", "pump p Q_pump [kW]", 1e-3, ORANGE),)),
         PlotGroup("Accumulator oil [l]", "plots/supply/accumulator", (
-            Series("supply.V_acc", "V_oil [l]", 1e3, BLUE),)),
+            Series("supply.V_acc", "V_oil [l]", 1e3, BLUE),), min_span=0.05),
     )
 
 

@@ -123,13 +123,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--out", type=Path, default=None,
                    help="folder of the pictures (default docs/screenshots of the checkout)")
     p.add_argument("--runs", type=Path, default=Path("runs") / "screenshots")
+    p.add_argument("names", nargs="*", help="pictures to make (default: every one of SHOTS)")
     args = p.parse_args(argv)
+    unknown = set(args.names) - {s.file for s in SHOTS}
+    if unknown:
+        print(f"error: no picture {', '.join(sorted(unknown))}; the pictures: "
+              f"{', '.join(s.file for s in SHOTS)}", file=sys.stderr)
+        return 2
     args.out = docs_output(args.out, p.prog, "screenshots")
     if args.out is None:
         return 2
     args.out.mkdir(parents=True, exist_ok=True)
     done: dict[tuple[str, tuple[tuple[str, Any], ...]], Path] = {}
     for shot in SHOTS:
+        if args.names and shot.file not in args.names:
+            continue
         key = (shot.scenario, shot.overrides)
         cfg = load_scenario(shot.scenario, dict(shot.overrides))
         run = done.get(key)

@@ -139,6 +139,16 @@ def _plot_view(g: PlotGroup, signals: Mapping[str, np.ndarray] | None) -> rrb.Ti
                               axis_y=None if r is None else rrb.ScalarAxis(range=r))
 
 
+def _tab_index(layout: RecordingLayout) -> int | None:
+    """Index of ``layout.active_tab`` among the tabs (``main`` first); ValueError if none."""
+    if layout.active_tab is None:
+        return None
+    names = ["main", *(n for n, _ in layout.plot_tabs)]
+    if layout.active_tab not in names:
+        raise ValueError(f"active_tab {layout.active_tab!r}: not a tab ({', '.join(names)})")
+    return names.index(layout.active_tab)
+
+
 def blueprint(layout: RecordingLayout,
               signals: Mapping[str, np.ndarray] | None = None) -> rrb.Blueprint:
     """The default blueprint: 3D view and event log left, plots right.
@@ -149,6 +159,7 @@ def blueprint(layout: RecordingLayout,
     ``layout.plot_columns`` columns with their legends in the top-right corner;
     with ``signals``, the plots with a ``min_span`` get their y range (`y_range`).
     """
+    active = _tab_index(layout)
     views = [_plot_view(g, signals) for g in layout.plots]
     n = max(1, layout.plot_columns)
     rows = [views[i:i + n] for i in range(0, len(views), n)]
@@ -159,7 +170,7 @@ def blueprint(layout: RecordingLayout,
         right = rrb.Tabs(rrb.Vertical(right, name="main"),
                          *[rrb.Vertical(*[_plot_view(g, signals) for g in gs], name=name)
                            for name, gs in layout.plot_tabs],
-                         active_tab=layout.active_tab)
+                         active_tab=active)
     left = rrb.Vertical(
         rrb.Spatial3DView(
             origin="/scene", name=layout.scene_title,

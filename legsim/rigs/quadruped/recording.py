@@ -16,9 +16,9 @@ from legsim.rigs.quadruped.signals import TRUNK
 from legsim.viewer.recording import TIMELINE, PlotGroup, RecordingLayout, Series
 from legsim.viewer.scene3d import CylinderVisual, log_cylinders, log_moving_bodies
 
-GROUND_FORCE_SCALE = 2.5e-4
+GROUND_FORCE_SCALE = 1.5e-4
 """Length of a ground-reaction arrow per newton [m/N] (a quarter of the weight, 311 N, is
-78 mm)."""
+47 mm; the drop's 2400 N peak 0.36 m, below the hips)."""
 
 BLUE, ORANGE, GREEN, RED, GREY, PURPLE = ((31, 119, 180), (255, 127, 14), (44, 160, 44),
                                           (214, 39, 40), (127, 127, 127), (148, 103, 189))
@@ -76,7 +76,7 @@ def _eye(rig: Any) -> tuple[tuple[float, float, float], tuple[float, float, floa
         return (1.0, -1.9, 0.95), (0.0, 0.0, 0.35)
     span = max(1.0, abs(sec["speed"]) * max(0.0, rig.cfg["sim.duration"] - sec["speed_time"]))
     mid = 0.5 * span if sec["speed"] >= 0 else -0.5 * span
-    return (mid + 0.2 * span, -1.1 * span - 1.5, 0.45 * span + 0.8), (mid, 0.0, 0.3)
+    return (mid + 0.15 * span, -0.7 * span - 1.2, 0.3 * span + 0.7), (mid, 0.0, 0.3)
 
 
 def quad_layout(rig: Any) -> RecordingLayout:
@@ -107,7 +107,7 @@ def quad_layout(rig: Any) -> RecordingLayout:
             org = np.column_stack([signals[f"{leg}.foot.{a}"] for a in "xyz"])
             org[:, 2] -= radius
             path = f"scene/ground_reaction/{leg}"
-            rec.log(path, rr.Arrows3D.from_fields(colors=[RED], radii=0.008), static=True)
+            rec.log(path, rr.Arrows3D.from_fields(colors=[RED], radii=0.012), static=True)
             rec.send_columns(path, indexes=[times], columns=rr.Arrows3D.columns(
                 vectors=vec * GROUND_FORCE_SCALE, origins=org))
         if sec["lost_leg"] != "none" and sec["leg_loss_time"] <= t[-1]:
