@@ -30,6 +30,7 @@ from legsim.scenario.files import load_scenario
 SCENARIOS = ("quad-stance", "quad-drop", "quad-leg-loss", "quad-trot")
 SCHOOLS = (("impedance", "the paper's impedance"), ("force-impedance", "force impedance"))
 PROFILES = ("ideal", "lab")
+JOINTS = ("haa", "hip", "knee")
 KEPT = ("status", "message", "sim_time_s", "wall_time_s", "real_time_factor", "weight_N",
         "standing_height_m", "trunk_height_min_m", "trunk_height_max_m", "roll_rad_rms",
         "roll_rad_min", "roll_rad_max", "pitch_rad_rms", "pitch_rad_min", "pitch_rad_max",
@@ -46,6 +47,9 @@ def one(job: tuple[str, str, str]) -> dict:
     cfg = load_scenario(scenario, {"controller.mode": mode, "sensors.profile": profile})
     m = run(cfg, None, rrd=False).metrics
     out = {k: m[k] for k in KEPT if k in m}
+    for joint in JOINTS:  # stalls by joint: where a school loses speed control
+        out[f"{joint}_stall_events"] = sum(v for k, v in m.items()
+                                          if k.endswith(f".{joint}.stall_events"))
     out.update(scenario=scenario, mode=mode, profile=profile)
     return out
 
@@ -58,11 +62,17 @@ def _power(m: dict) -> float | None:
     return m.get("hydraulic_power_mean_W", m.get("mean_hydraulic_power_W"))
 
 
+def _outcome(m: dict) -> str:
+    if m.get("fall"):
+        return "fell at {:.2f} s".format(m["fall_time_s"])
+    if m["status"] != "completed":
+        return m["message"].replace("simulation ", "")
+    return "stands"
+
+
 def row(m: dict) -> str:
     """One Markdown row of the main table."""
-    ok = m["status"] == "completed"
-    outcome = ("fell at {:.2f} s".format(m["fall_time_s"]) if m.get("fall")
-               else "stands" if ok else m["status"])
+    outcome = _outcome(m)
     p_min = m.get("supply_pressure_min_pa")
     supply = (f"{p_min / 1e6:.1f} ({m['supply_pressure_min_over_precharge']:.2f}) / "
               f"{m['supply_time_below_s']:.2f}" if p_min is not None else "ideal")
@@ -99,9 +109,13 @@ def findings(results: Sequence[dict]) -> list[str]:
     for mode, name in SCHOOLS:
         for profile in PROFILES:
             runs = [m for m in results if m["mode"] == mode and m["profile"] == profile]
-            falls = [m["scenario"] for m in runs if m.get("fall") or m["status"] != "completed"]
+            bad = [m for m in runs if m.get("fall") or m["status"] != "completed"]
+            what = "; ".join(
+                f"{m['scenario']} ({_outcome(m)}; stalls "
+                + ", ".join(f"{j} {m[f'{j}_stall_events']}" for j in JOINTS) + ")"
+                for m in bad)
             lines.append(f"- {name}, {profile} sensors: "
-                         + (f"did not hold in {', '.join(falls)}." if falls
+                         + (f"did not hold in {what}." if bad
                             else "every scenario held (no fall, no divergence)."))
     return lines
 
