@@ -36,8 +36,15 @@ from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.rigs.quadruped.model import scene_path
-from legsim.rigs.quadruped.sensing import QuadSensing, foot_forces
-from legsim.rigs.quadruped.signals import HDU_NAMES, QUAD_SIGNALS
+from legsim.rigs.quadruped.sensing import FootForces, QuadSensing
+from legsim.rigs.quadruped.signals import (
+    FEET_COLUMN,
+    FOOT_FIELDS,
+    HDU_COLUMN,
+    HDU_FIELDS,
+    HDU_NAMES,
+    QUAD_SIGNALS,
+)
 from legsim.rigs.quadruped.statics import QuadStatics, home_pose, quad_statics
 from legsim.sim.coupling import Coupling, bind_cylinder
 from legsim.sim.events import SimulationDiverged, check_finite
@@ -110,7 +117,10 @@ class QuadrupedRig(Rig):
                           for n in LEG_NAMES]
         self.quat_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_quat")])
         self.gyro_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_gyro")])
-        self._ff = np.zeros((4, 3))
+        self._feet = FootForces(m, self.foot_geoms)
+        self._row = np.zeros(len(QUAD_SIGNALS))
+        self._foot_rows = self._row[FEET_COLUMN:HDU_COLUMN].reshape(4, len(FOOT_FIELDS))
+        self._hdu_rows = self._row[HDU_COLUMN:].reshape(12, len(HDU_FIELDS))
         self._tendons = np.array([c.tendon for c in self.cyl], dtype=np.intp)
         self._retracted = np.array([c.retracted_length for c in self.cyl])
         self._wrench = np.zeros(6)
@@ -172,14 +182,14 @@ class QuadrupedRig(Rig):
         rows = self.coupling.rows
         x = (d.ten_length[self._tendons] - self._retracted).tolist()
         v = d.ten_velocity[self._tendons].tolist()
-        states = rows[:, :4].tolist()  # x_v, v_v, p_1, p_2 of each HDU
-        p1 = [s[2] for s in states]
-        p2 = [s[3] for s in states]
+        states = rows[:, :4].copy()  # x_v, v_v, p_1, p_2 of each HDU
+        p1 = states[:, 2].tolist()
+        p2 = states[:, 3].tolist()
         quat = d.sensordata[self.quat_adr:self.quat_adr + 4].copy()
         gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3].copy()
         q = d.qpos[7:19].copy()
         qd = d.qvel[6:18].copy()
-        f = foot_forces(self.model, d, self.foot_geoms, self._ff, self._wrench)
+        f = self._feet(d)
         meas = self.sensing.read(k, x, v, p1, p2, quat, gyro, q, qd, f)
         self._true = (x, v, states)
         return meas, BodyMeasurement(quat, gyro, q.reshape(4, 3), qd.reshape(4, 3), f.copy())
@@ -208,26 +218,31 @@ class QuadrupedRig(Rig):
         u = self.joints.update(*self._held, meas)
         x, v, states = self._true
         u = np.clip(u, -self._u_max, self._u_max)
-        self.coupling.rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
-        u = u.tolist()
-        hdu_rows = []
-        ctl = self.joints.hdus
-        xr = self.joints.x_r.tolist()
-        for i in range(12):
-            s = states[i]
-            hdu_rows.extend((x[i], v[i], xr[i], ctl[i].x_D, meas[i].F, s[2], s[3], s[0], u[i]))
-        qp, qv = d.qpos, d.qvel
-        roll, pitch, yaw = wb.rpy
-        feet = []
-        for i in range(4):
-            p = d.site_xpos[self.foot_sites[i]]
-            f = body.foot_force[i]
-            feet.extend((float(p[0]), float(p[1]), float(p[2]), float(f[0]), float(f[1]),
-                         float(f[2]), 1.0 if wb.contact[i] else 0.0,
-                         1.0 if wb.stance[i] else 0.0))
-        return (t, *qp[:7].tolist(), roll, pitch, yaw, *qv[:3].tolist(), wb.height,
-                float(wb.velocity[0]), wb.v_des, fy, *qp[7:19].tolist(), *feet,
-                *hdu_rows)
+        rows = self.coupling.rows
+        rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
+        row = self._row
+        qp = d.qpos
+        row[0] = t
+        row[1:8] = qp[:7]
+        row[8:11] = wb.rpy
+        row[11:14] = d.qvel[:3]
+        row[14:18] = wb.height, wb.velocity[0], wb.v_des, fy
+        row[18:30] = qp[7:19]
+        feet = self._foot_rows  # x, y, z, fx, fy, fz, contact, stance
+        feet[:, 0:3] = d.site_xpos[self.foot_sites]
+        feet[:, 3:6] = body.foot_force
+        feet[:, 6] = wb.contact
+        feet[:, 7] = wb.stance
+        h = self._hdu_rows  # x_p, v_p, x_r, x_D, F, p_1, p_2, x_v, u
+        h[:, 0] = x
+        h[:, 1] = v
+        h[:, 2] = self.joints.x_r
+        h[:, 3] = [c.x_D for c in self.joints.hdus]
+        h[:, 4] = [m.F for m in meas]
+        h[:, 5:7] = states[:, 2:4]
+        h[:, 7] = states[:, 0]
+        h[:, 8] = u
+        return tuple(row.tolist())
 
     def check(self, t: float, row: tuple[float, ...]) -> None:
         """See `Rig.check`: finite signals, pressures within bounds, no MuJoCo warning."""

@@ -36,7 +36,9 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
     """Ground force on each foot, world frame, into ``out`` (4, 3) [N].
 
     Sum of `mj_contactForce` over each foot's contacts, rotated from the
-    contact frame (rows: normal, tangent 1, tangent 2) to the world.
+    contact frame (rows: normal, tangent 1, tangent 2) to the world. With a
+    pyramidal cone and condim 3 (the quadruped's), `FootForces` does the same
+    from ``efc_force`` at once.
     """
     out[:] = 0.0
     n = data.ncon
@@ -57,6 +59,73 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
         mujoco.mj_contactForce(model, data, i, wrench)
         out[k] += sign * (wrench[:3] @ frames[i].reshape(3, 3))
     return out
+
+
+class FootForces:
+    """`foot_forces`, vectorised over the contacts for a pyramidal cone of condim 3.
+
+    MuJoCo's pyramid decoding (what `mj_contactForce` does there): with the
+    four edge forces ``e_0..e_3`` of a contact (``efc_force``), the normal
+    force is ``e_0 + e_1 + e_2 + e_3``, the tangential ones ``(e_0 - e_1) mu_1``
+    and ``(e_2 - e_3) mu_2``. Any other cone or condim takes `foot_forces`.
+
+    Args:
+        model: The model (its cone is read once).
+        foot_geoms: Foot geom id -> leg index.
+    """
+
+    def __init__(self, model: mujoco.MjModel, foot_geoms: dict[int, int]):
+        self.model = model
+        self.foot_geoms = foot_geoms
+        self._leg_of = np.full(model.ngeom, -1, dtype=np.intp)
+        for g, k in foot_geoms.items():
+            self._leg_of[g] = k
+        self._pyramid = int(model.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL)
+        self.out = np.zeros((4, 3))
+        self._wrench = np.zeros(6)
+
+    def __call__(self, data: mujoco.MjData) -> np.ndarray:
+        """The (4, 3) foot forces [N], world frame (the same array each call)."""
+        out = self.out
+        n = data.ncon
+        if not n:
+            out[:] = 0.0
+            return out
+        con = data.contact
+        if not self._pyramid:
+            return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
+        leg_of = self.foot_geoms
+        acc = [0.0] * 12
+        geoms, adrs, dims = con.geom.tolist(), con.efc_address.tolist(), con.dim.tolist()
+        frames, mus = None, None
+        efc = data.efc_force
+        for i in range(n):
+            g1, g2 = geoms[i]
+            k = leg_of.get(g2, -1)
+            sign = 1.0  # the force acts on geom2 from geom1
+            if k < 0:
+                k = leg_of.get(g1, -1)
+                sign = -1.0
+                if k < 0:
+                    continue
+            a = adrs[i]
+            if a < 0:
+                continue
+            if dims[i] != 3:
+                return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
+            if frames is None:
+                frames, mus = con.frame.tolist(), con.friction.tolist()
+            e0, e1, e2, e3 = efc[a:a + 4].tolist()
+            mu = mus[i]
+            fn = e0 + e1 + e2 + e3
+            f1 = (e0 - e1) * mu[0]
+            f2 = (e2 - e3) * mu[1]
+            fr = frames[i]
+            j = 3 * k
+            for c in range(3):
+                acc[j + c] += sign * (fn * fr[c] + f1 * fr[3 + c] + f2 * fr[6 + c])
+        out[:] = np.reshape(acc, (4, 3))
+        return out
 
 
 class LoadEstimator:

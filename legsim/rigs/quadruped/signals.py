@@ -29,3 +29,8 @@ QUAD_SIGNALS = (
     *(f"{n}.{f}" for n in HDU_NAMES for f in HDU_FIELDS),
 )
 """Every recorded signal, in row order."""
+
+FEET_COLUMN = QUAD_SIGNALS.index(f"{LEG_NAMES[0]}.foot.{FOOT_FIELDS[0]}")
+"""Row index of the first per-foot signal (then 4 x `FOOT_FIELDS`)."""
+HDU_COLUMN = QUAD_SIGNALS.index(f"{HDU_NAMES[0]}.{HDU_FIELDS[0]}")
+"""Row index of the first per-HDU signal (then 12 x `HDU_FIELDS`, to the end)."""
