@@ -28,6 +28,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from controllers.base import Controller, ForceReference, HduMeasurement, Mode
+from controllers.quadruped.compiled_impedance import CompiledImpedance, supported
 from legsim.hydraulics.params import HduParams
 from legsim.kinematics import quadruped as qk
 from legsim.kinematics.quadruped import QuadLeg
@@ -90,6 +91,15 @@ class QuadJoints:
         self.compliance = (1.0 / self.stiffness) if mode.spring else np.zeros(len(models))
         self.x_r = np.zeros(len(models))
         self.f_ff = np.zeros(len(models))
+        self.compiled: CompiledImpedance | None = None
+        """The twelve controllers' compiled sample, where `supported` (set by `reset`)."""
+
+    @property
+    def x_D(self) -> list[float]:
+        """Each controller's desired displacement of the last sample (12) [m]."""
+        if self.compiled is not None:
+            return self.compiled.x_D.tolist()
+        return [c.x_D for c in self.hdus]
 
     def references(self, q_ref: Sequence[tuple[float, float, float]]) -> np.ndarray:
         """Piston references (12,) [m] of the legs' joint references."""
@@ -106,11 +116,22 @@ class QuadJoints:
         """Initialise every controller from its first reference and measurement."""
         for i, c in enumerate(self.hdus):
             c.reset(self._reference(i, float(x_r[i]), float(f_ff[i])), measurement[i])
+        self.compiled = (CompiledImpedance(self.hdus)
+                         if not self.force_reference and supported(self.hdus) else None)
 
     def update(self, x_r: np.ndarray, f_ff: np.ndarray,
-               measurement: Sequence[HduMeasurement]) -> list[float]:
-        """One sample of the twelve controllers: valve commands [V]."""
+               measurement: Sequence[HduMeasurement]) -> list[float] | np.ndarray:
+        """One sample of the twelve controllers: valve commands [V].
+
+        ``measurement`` may be a `legsim`-side record with ``x``, ``v`` and
+        ``F`` arrays (12,) besides indexing: the compiled path reads those.
+        """
         self.f_ff = f_ff
+        fast = self.compiled
+        if fast is not None and hasattr(measurement, "F"):
+            r = x_r + self.compliance * f_ff
+            self.x_r[:] = r
+            return fast.update(r, measurement.x, measurement.v, measurement.F)
         out = []
         xs = self.x_r
         for i, c in enumerate(self.hdus):

@@ -180,11 +180,11 @@ class QuadrupedRig(Rig):
     def _measure(self, k: int):
         d = self.data
         rows = self.coupling.rows
-        x = (d.ten_length[self._tendons] - self._retracted).tolist()
-        v = d.ten_velocity[self._tendons].tolist()
+        x = d.ten_length[self._tendons] - self._retracted
+        v = d.ten_velocity[self._tendons]
         states = rows[:, :4].copy()  # x_v, v_v, p_1, p_2 of each HDU
-        p1 = states[:, 2].tolist()
-        p2 = states[:, 3].tolist()
+        p1 = states[:, 2]
+        p2 = states[:, 3]
         quat = d.sensordata[self.quat_adr:self.quat_adr + 4].copy()
         gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3].copy()
         q = d.qpos[7:19].copy()
@@ -237,8 +237,8 @@ class QuadrupedRig(Rig):
         h[:, 0] = x
         h[:, 1] = v
         h[:, 2] = self.joints.x_r
-        h[:, 3] = [c.x_D for c in self.joints.hdus]
-        h[:, 4] = [m.F for m in meas]
+        h[:, 3] = self.joints.x_D
+        h[:, 4] = meas.F
         h[:, 5:7] = states[:, 2:4]
         h[:, 7] = states[:, 0]
         h[:, 8] = u

@@ -201,13 +201,51 @@ class QuadSensing:
         hdu = dataclasses.replace(cfg.record("sensors", SensorParams), force_noise=0.0,
                                   force_bandwidth=0.0)
         self.hdus = tuple(HduSensors(hdu, dt, n, sensor_rng(seed, i)) for i in range(12))
+        self.ideal = all(h.ideal for h in self.hdus)
         self.estimator = LoadEstimator(model)
         self.loads = np.zeros(12)
 
     def read(self, k: int, x: np.ndarray, v: np.ndarray, p1: np.ndarray, p2: np.ndarray,
              quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
-             f: np.ndarray) -> list[HduMeasurement]:
-        """The twelve HDUs' measurements of sample ``k`` from the true signals."""
+             f: np.ndarray) -> QuadMeasured:
+        """The twelve HDUs' measurements of sample ``k`` from the true signals.
+
+        With ideal HDU sensors they are the true signals (and the load
+        estimate), untouched, as `HduSensors.read` would hand them on.
+        """
         self.loads = loads = self.estimator.loads(quat, gyro, q, qd, f)
+        if self.ideal:
+            return QuadMeasured(x, v, loads, p1, p2)
         hs = self.hdus
-        return [hs[i].read(k, x[i], v[i], loads[i], p1[i], p2[i]) for i in range(12)]
+        return QuadMeasured.of([hs[i].read(k, float(x[i]), float(v[i]), loads[i],
+                                           float(p1[i]), float(p2[i])) for i in range(12)])
+
+
+class QuadMeasured:
+    """The twelve HDUs' measurements: arrays (12,) ``x``, ``v``, ``F``, ``p_1``, ``p_2``.
+
+    Indexing gives HDU ``i``'s `HduMeasurement` (built on first use).
+    """
+
+    __slots__ = ("x", "v", "F", "p_1", "p_2", "_list")
+
+    def __init__(self, x, v, F, p_1, p_2, hdus: list[HduMeasurement] | None = None):
+        self.x, self.v, self.F, self.p_1, self.p_2 = x, v, F, p_1, p_2
+        self._list = hdus
+
+    @classmethod
+    def of(cls, ms: list[HduMeasurement]) -> QuadMeasured:
+        """The record of twelve `HduMeasurement`."""
+        return cls(np.array([m.x_p for m in ms]), np.array([m.v_p for m in ms]),
+                   np.array([m.F for m in ms]), np.array([m.p_1 for m in ms]),
+                   np.array([m.p_2 for m in ms]), ms)
+
+    def __getitem__(self, i: int) -> HduMeasurement:
+        if self._list is None:
+            x, v, F = self.x.tolist(), self.v.tolist(), self.F.tolist()
+            p1, p2 = np.asarray(self.p_1).tolist(), np.asarray(self.p_2).tolist()
+            self._list = [HduMeasurement(x[j], v[j], F[j], p1[j], p2[j]) for j in range(len(x))]
+        return self._list[i]
+
+    def __len__(self) -> int:
+        return len(self.x)
