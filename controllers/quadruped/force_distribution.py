@@ -26,11 +26,15 @@ def skew(r: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
+_INDEX = {n: np.arange(n) * 3 for n in range(1, 5)}
+_DIAG = np.diag_indices(6)
+
+
 def grasp_matrix(feet: np.ndarray) -> np.ndarray:
     """``G`` (6, 3n) of the feet ``feet`` (n, 3) [m] relative to the centre of mass."""
     n = feet.shape[0]
     g = np.zeros((6, 3 * n))
-    idx = np.arange(n) * 3
+    idx = _INDEX[n] if n in _INDEX else np.arange(n) * 3
     for a in range(3):
         g[a, idx + a] = 1.0
     x, y, z = feet[:, 0], feet[:, 1], feet[:, 2]
@@ -54,11 +58,15 @@ def distribute(wrench: np.ndarray, feet: np.ndarray, mu: float, f_min: float) ->
         return np.zeros((0, 3))
     g = grasp_matrix(feet)
     ggt = g @ g.T
-    ggt[np.diag_indices(6)] += 1e-9 * np.trace(ggt)
+    ggt[_DIAG] += 1e-9 * np.trace(ggt)
     f = (g.T @ np.linalg.solve(ggt, wrench)).reshape(n, 3)
-    f[:, 2] = np.maximum(f[:, 2], f_min)
-    t = np.hypot(f[:, 0], f[:, 1])
-    lim = mu * f[:, 2]
-    over = t > lim
-    f[over, :2] *= (lim[over] / t[over])[:, None]
-    return f
+    rows = f.tolist()
+    ts = np.hypot(f[:, 0], f[:, 1]).tolist()
+    for r, t in zip(rows, ts, strict=True):  # the friction cone, foot by foot (a few feet)
+        r[2] = max(r[2], f_min)
+        lim = mu * r[2]
+        if t > lim:
+            k = lim / t
+            r[0] *= k
+            r[1] *= k
+    return np.array(rows)

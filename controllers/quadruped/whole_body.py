@@ -168,33 +168,42 @@ class WholeBody:
         self.lost: int | None = None
         self._miss = np.zeros(4)
         self._shift = np.zeros(3)
+        self._hip = [leg.hip.tolist() for leg in legs]
+        self._sign = [leg.sign.tolist() for leg in legs]
 
-    def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray) -> None:
+    def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray,
+                  w: list[float]) -> None:
         c = self.contact
         if not c.any():
             return
         idx = np.nonzero(c)[0]
         self.height = float(self.s.foot_radius - feet_h[idx, 2].mean())
-        wx, wy, wz = (rrp @ m.gyro).tolist()
-        v = np.zeros(3)
-        for i in idx:
-            leg = self.legs[i]
-            v_t = leg.sign * (self._jac[i] @ m.qd[i])
-            px, py, pz = feet_h[i].tolist()
-            v -= (wy * pz - wz * py, wz * px - wx * pz, wx * py - wy * px)
-            v -= rrp @ v_t
-        self.velocity += self._a_v * (v / idx.size - self.velocity)
+        wx, wy, wz = w
+        v0 = v1 = v2 = 0.0
+        fh = feet_h.tolist()
+        for i in idx.tolist():
+            v_t = self.legs[i].sign * (self._jac[i] @ m.qd[i])
+            px, py, pz = fh[i]
+            v0 -= wy * pz - wz * py
+            v1 -= wz * px - wx * pz
+            v2 -= wx * py - wy * px
+            r0, r1, r2 = (rrp @ v_t).tolist()
+            v0 -= r0
+            v1 -= r1
+            v2 -= r2
+        n, a = idx.size, self._a_v
+        u0, u1, u2 = self.velocity.tolist()
+        self.velocity[:] = (u0 + a * (v0 / n - u0), u1 + a * (v1 / n - u1),
+                            u2 + a * (v2 / n - u2))
 
-    def _wrench(self, rrp: np.ndarray, gyro: np.ndarray) -> np.ndarray:
+    def _wrench(self, w: list[float]) -> np.ndarray:
         s = self.s
         roll, pitch, yaw = self.rpy
-        w = rrp @ gyro
-        v = self.velocity
-        f = np.array([s.d_xy * s.mass * (self.v_des - v[0]), -s.d_xy * s.mass * v[1],
-                      s.mass * G + s.k_z * (s.height - self.height) - s.d_z * v[2]])
-        mom = np.array([-s.k_att * roll - s.d_att * w[0], -s.k_att * pitch - s.d_att * w[1],
-                        -s.d_yaw * w[2]])
-        return np.concatenate([f, mom])
+        v0, v1, v2 = self.velocity.tolist()
+        return np.array([s.d_xy * s.mass * (self.v_des - v0), -s.d_xy * s.mass * v1,
+                         s.mass * G + s.k_z * (s.height - self.height) - s.d_z * v2,
+                         -s.k_att * roll - s.d_att * w[0], -s.k_att * pitch - s.d_att * w[1],
+                         -s.d_yaw * w[2]])
 
     def _stand(self) -> None:
         """Standing: every foot in stance, unless one lost its foothold (module doc)."""
@@ -258,33 +267,41 @@ class WholeBody:
             self._yaw0 = yaw
         rrp = _rot_rp(roll, pitch)
         qs = m.q.tolist()
-        feet_t = np.array([leg.hip + leg.sign * qk.foot_position(leg, qs[i])
-                           for i, leg in enumerate(self.legs)])
-        self._jac = [qk.foot_jacobian(leg, qs[i]) for i, leg in enumerate(self.legs)]
-        feet_h = feet_t @ rrp.T
+        legs = self.legs
+        rows, jac = [], []
+        for i, leg in enumerate(legs):
+            p, j = qk.foot_point_and_jacobian(leg, qs[i])
+            h, g = self._hip[i], self._sign[i]
+            rows.append((h[0] + g[0] * p[0], h[1] + g[1] * p[1], h[2] + g[2] * p[2]))
+            jac.append(j)
+        self._jac = jac
+        feet_h = np.array(rows) @ rrp.T
         self.contact = m.foot_force[:, 2] > s.contact_force
-        self._estimate(m, rrp, feet_h)
+        w = (rrp @ m.gyro).tolist()
+        self._estimate(m, rrp, feet_h, w)
         self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
         self._gait(t)
         use = self.stance & self.contact
         if not use.any():
             use = self.stance
         f = np.zeros((4, 3))
-        f[use] = distribute(self._wrench(rrp, m.gyro), feet_h[use], s.mu, s.f_min)
+        f[use] = distribute(self._wrench(w), feet_h[use], s.mu, s.f_min)
         self.f_des = f
         q_ref = []
         loads = np.zeros(12)
-        p_t = self.p_ref @ rrp  # rows: R_rp^T p
+        p_t = (self.p_ref @ rrp).tolist()  # rows: R_rp^T p
         f_t = f @ rrp
-        for i, leg in enumerate(self.legs):
+        used = use.tolist()
+        for i, leg in enumerate(legs):
+            h, g, pi = self._hip[i], self._sign[i], p_t[i]
             try:
-                q = qk.foot_ik(leg, leg.sign * (p_t[i] - leg.hip))
+                q = qk.foot_ik(leg, (g[0] * (pi[0] - h[0]), g[1] * (pi[1] - h[1]),
+                                     g[2] * (pi[2] - h[2])))
             except ValueError:
                 q = self.q_ref[i]
             q_ref.append(q)
-            if use[i]:
+            if used[i]:
                 arms = qk.moment_arms(leg, qs[i])
-                loads[3 * i:3 * i + 3] = -(self._jac[i].T @ (leg.sign * f_t[i])) / arms
+                loads[3 * i:3 * i + 3] = -(jac[i].T @ (leg.sign * f_t[i])) / arms
         self.q_ref = q_ref
         return np.array(q_ref), loads
-
