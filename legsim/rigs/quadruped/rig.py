@@ -185,14 +185,15 @@ class QuadrupedRig(Rig):
         states = rows[:, :4].copy()  # x_v, v_v, p_1, p_2 of each HDU
         p1 = states[:, 2]
         p2 = states[:, 3]
-        quat = d.sensordata[self.quat_adr:self.quat_adr + 4].copy()
-        gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3].copy()
-        q = d.qpos[7:19].copy()
-        qd = d.qvel[6:18].copy()
+        # views: read within this sample, before the physics moves on
+        quat = d.sensordata[self.quat_adr:self.quat_adr + 4]
+        gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3]
+        q = d.qpos[7:19]
+        qd = d.qvel[6:18]
         f = self._feet(d)
         meas = self.sensing.read(k, x, v, p1, p2, quat, gyro, q, qd, f)
         self._true = (x, v, states)
-        return meas, BodyMeasurement(quat, gyro, q.reshape(4, 3), qd.reshape(4, 3), f.copy())
+        return meas, BodyMeasurement(quat, gyro, q.reshape(4, 3), qd.reshape(4, 3), f)
 
     def _events(self, t: float) -> float:
         d = self.data

@@ -152,6 +152,8 @@ class LoadEstimator:
         self._bias = np.zeros(model.nv)
         self._jac = np.zeros((3, model.nv))
         self.data.qpos[2] = 1.0
+        self._q, self._v = _slice(self.qadr), _slice(self.dofs)
+        self._cols = [self.dofs[3 * k:3 * k + 3] for k in range(len(self.sites))]
 
     def loads(self, quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
               f: np.ndarray) -> np.ndarray:
@@ -165,25 +167,32 @@ class LoadEstimator:
             f: Ground force on each foot, world (4, 3) [N].
         """
         m, d = self.model, self.data
-        d.qpos[3:7] = quat
-        d.qpos[self.qadr] = q
-        d.qvel[:] = 0.0
-        d.qvel[3:6] = gyro
-        d.qvel[self.dofs] = qd
+        qpos, qvel = d.qpos, d.qvel
+        qpos[3:7] = quat
+        qpos[self._q] = q
+        qvel[:] = 0.0
+        qvel[3:6] = gyro
+        qvel[self._v] = qd
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_comVel(m, d)
         mujoco.mj_tendon(m, d)
         mujoco.mj_rne(m, d, 0, self._bias)
-        tau = self._bias[self.dofs].copy()
+        tau = self._bias[self._v].copy()
         jac = self._jac
-        for k, site in enumerate(self.sites):
-            fk = f[k]
+        for k, (site, fk, cols) in enumerate(zip(self.sites, f.tolist(), self._cols, strict=True)):
             if fk[0] or fk[1] or fk[2]:
                 mujoco.mj_jacSite(m, d, jac, None, site)
-                cols = self.dofs[3 * k:3 * k + 3]
-                tau[3 * k:3 * k + 3] -= fk @ jac[:, cols]
+                tau[3 * k:3 * k + 3] -= f[k] @ jac[:, cols]
         return tau / d.ten_J[self._arm_index]
+
+
+def _slice(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` as a slice where it is a contiguous run (cheaper to index with)."""
+    a = int(index[0])
+    if np.array_equal(index, np.arange(a, a + index.size)):
+        return slice(a, a + index.size)
+    return index
 
 
 class QuadSensing:
