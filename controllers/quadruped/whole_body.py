@@ -120,10 +120,10 @@ class BodyMeasurement:
     foot_force: np.ndarray
 
 
-def _rot_rp(roll: float, pitch: float) -> np.ndarray:
-    """``R_rp = R_y(pitch) R_x(roll)``: trunk -> level frame."""
+def _rot_rp(roll: float, pitch: float) -> tuple[tuple[float, float, float], ...]:
+    """``R_rp = R_y(pitch) R_x(roll)``: trunk -> level frame, its rows as floats."""
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    return np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+    return ((cp, sp * sr, sp * cr), (0.0, cr, -sr), (-sp, cp * sr, cp * cr))
 
 
 class WholeBody:
@@ -171,27 +171,35 @@ class WholeBody:
         self._hip = [leg.hip.tolist() for leg in legs]
         self._sign = [leg.sign.tolist() for leg in legs]
 
-    def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray,
-                  w: list[float]) -> None:
+    def _estimate(self, m: BodyMeasurement, rrp, feet_h: list, w: list[float]) -> None:
         c = self.contact
         if not c.any():
             return
-        idx = np.nonzero(c)[0]
-        self.height = float(self.s.foot_radius - feet_h[idx, 2].mean())
+        idx = np.nonzero(c)[0].tolist()
+        n = len(idx)
+        h = 0.0
+        for i in idx:
+            h += feet_h[i][2]
+        self.height = float(self.s.foot_radius - h / n)
         wx, wy, wz = w
         v0 = v1 = v2 = 0.0
-        fh = feet_h.tolist()
-        for i in idx.tolist():
-            v_t = self.legs[i].sign * (self._jac[i] @ m.qd[i])
-            px, py, pz = fh[i]
+        qd = m.qd.tolist()
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
+        for i in idx:
+            (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = self._jac[i]
+            g0, g1, g2 = self._sign[i]
+            d0, d1, d2 = qd[i]
+            t0 = g0 * (j00 * d0 + j01 * d1 + j02 * d2)  # v_t = sign (J q')
+            t1 = g1 * (j10 * d0 + j11 * d1 + j12 * d2)
+            t2 = g2 * (j20 * d0 + j21 * d1 + j22 * d2)
+            px, py, pz = feet_h[i]
             v0 -= wy * pz - wz * py
             v1 -= wz * px - wx * pz
             v2 -= wx * py - wy * px
-            r0, r1, r2 = (rrp @ v_t).tolist()
-            v0 -= r0
-            v1 -= r1
-            v2 -= r2
-        n, a = idx.size, self._a_v
+            v0 -= a0 * t0 + a1 * t1 + a2 * t2  # R_rp v_t
+            v1 -= b0 * t0 + b1 * t1 + b2 * t2
+            v2 -= c0 * t0 + c1 * t1 + c2 * t2
+        a = self._a_v
         u0, u1, u2 = self.velocity.tolist()
         self.velocity[:] = (u0 + a * (v0 / n - u0), u1 + a * (v1 / n - u1),
                             u2 + a * (v2 / n - u2))
@@ -268,16 +276,20 @@ class WholeBody:
         rrp = _rot_rp(roll, pitch)
         qs = m.q.tolist()
         legs = self.legs
-        rows, jac = [], []
+        feet_h, jac = [], []
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
         for i, leg in enumerate(legs):
             p, j = qk.foot_point_and_jacobian(leg, qs[i])
             h, g = self._hip[i], self._sign[i]
-            rows.append((h[0] + g[0] * p[0], h[1] + g[1] * p[1], h[2] + g[2] * p[2]))
+            x, y, z = h[0] + g[0] * p[0], h[1] + g[1] * p[1], h[2] + g[2] * p[2]
+            feet_h.append((a0 * x + a1 * y + a2 * z, b0 * x + b1 * y + b2 * z,
+                           c0 * x + c1 * y + c2 * z))  # R_rp p
             jac.append(j)
         self._jac = jac
-        feet_h = np.array(rows) @ rrp.T
         self.contact = m.foot_force[:, 2] > s.contact_force
-        w = (rrp @ m.gyro).tolist()
+        g0, g1, g2 = m.gyro.tolist()
+        w = [a0 * g0 + a1 * g1 + a2 * g2, b0 * g0 + b1 * g1 + b2 * g2,
+             c0 * g0 + c1 * g1 + c2 * g2]
         self._estimate(m, rrp, feet_h, w)
         self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
         self._gait(t)
@@ -285,23 +297,37 @@ class WholeBody:
         if not use.any():
             use = self.stance
         f = np.zeros((4, 3))
-        f[use] = distribute(self._wrench(w), feet_h[use], s.mu, s.f_min)
-        self.f_des = f
-        q_ref = []
-        loads = np.zeros(12)
-        p_t = (self.p_ref @ rrp).tolist()  # rows: R_rp^T p
-        f_t = f @ rrp
         used = use.tolist()
-        for i, leg in enumerate(legs):
-            h, g, pi = self._hip[i], self._sign[i], p_t[i]
+        f[use] = distribute(self._wrench(w), np.array([feet_h[i] for i in range(4) if used[i]]),
+                            s.mu, s.f_min)
+        self.f_des = f
+        return self._joint_targets(qs, jac, used, rrp, f.tolist())
+
+    def _joint_targets(self, qs, jac, used, rrp, f_l) -> tuple[np.ndarray, np.ndarray]:
+        """Joint references from ``p_ref`` and feedforward loads ``-J_c^T f`` (see `update`)."""
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
+        q_ref = []
+        loads = [0.0] * 12
+        p_ref = self.p_ref.tolist()
+        for i, leg in enumerate(self.legs):
+            h, g = self._hip[i], self._sign[i]
+            x, y, z = p_ref[i]  # R_rp^T p, then to the canonical frame
+            pt = (a0 * x + b0 * y + c0 * z, a1 * x + b1 * y + c1 * z, a2 * x + b2 * y + c2 * z)
             try:
-                q = qk.foot_ik(leg, (g[0] * (pi[0] - h[0]), g[1] * (pi[1] - h[1]),
-                                     g[2] * (pi[2] - h[2])))
+                q = qk.foot_ik(leg, (g[0] * (pt[0] - h[0]), g[1] * (pt[1] - h[1]),
+                                     g[2] * (pt[2] - h[2])))
             except ValueError:
                 q = self.q_ref[i]
             q_ref.append(q)
             if used[i]:
-                arms = qk.moment_arms(leg, qs[i])
-                loads[3 * i:3 * i + 3] = -(jac[i].T @ (leg.sign * f_t[i])) / arms
+                arms = qk.moment_arms(leg, qs[i]).tolist()
+                x, y, z = f_l[i]
+                y0 = g[0] * (a0 * x + b0 * y + c0 * z)  # sign R_rp^T f
+                y1 = g[1] * (a1 * x + b1 * y + c1 * z)
+                y2 = g[2] * (a2 * x + b2 * y + c2 * z)
+                (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = jac[i]
+                loads[3 * i] = -(j00 * y0 + j10 * y1 + j20 * y2) / arms[0]  # -J^T f / r
+                loads[3 * i + 1] = -(j01 * y0 + j11 * y1 + j21 * y2) / arms[1]
+                loads[3 * i + 2] = -(j02 * y0 + j12 * y1 + j22 * y2) / arms[2]
         self.q_ref = q_ref
-        return np.array(q_ref), loads
+        return np.array(q_ref), np.array(loads)

@@ -105,11 +105,15 @@ def foot_position(leg: QuadLeg, q) -> np.ndarray:
 
 def foot_jacobian(leg: QuadLeg, q) -> np.ndarray:
     """``d p / d (a, q_hip, q_knee)`` in the canonical frame [m/rad], shape (3, 3)."""
-    return foot_point_and_jacobian(leg, q)[1]
+    return np.array(foot_point_and_jacobian(leg, q)[1])
 
 
-def foot_point_and_jacobian(leg: QuadLeg, q) -> tuple[tuple[float, float, float], np.ndarray]:
-    """`foot_position` (as floats) and `foot_jacobian` at once (one planar evaluation)."""
+def foot_point_and_jacobian(leg: QuadLeg, q):
+    """`foot_position` and `foot_jacobian` at once, as plain floats (rows of the Jacobian).
+
+    Returns:
+        ``((x, y, z), ((J_00, J_01, J_02), (J_10, ...), (J_20, ...)))``.
+    """
     a = q[0]
     g = leg.planar
     x, z, sx, sz = planar_foot(leg, q[1], q[2])
@@ -120,9 +124,9 @@ def foot_point_and_jacobian(leg: QuadLeg, q) -> tuple[tuple[float, float, float]
     c, s = math.cos(a), math.sin(a)
     d = leg.plane_offset
     p = (x, c * d - s * z, s * d + c * z)  # _rx(a, d, z)
-    return p, np.array([[0.0, jh[0], jk[0]],
-                        [-s * d - c * z, -s * jh[1], -s * jk[1]],
-                        [c * d - s * z, c * jh[1], c * jk[1]]])
+    return p, ((0.0, jh[0], jk[0]),
+               (-s * d - c * z, -s * jh[1], -s * jk[1]),
+               (c * d - s * z, c * jh[1], c * jk[1]))
 
 
 def foot_ik(leg: QuadLeg, p) -> tuple[float, float, float]:

@@ -153,7 +153,7 @@ class LoadEstimator:
         self._jac = np.zeros((3, model.nv))
         self.data.qpos[2] = 1.0
         self._q, self._v = _slice(self.qadr), _slice(self.dofs)
-        self._cols = [self.dofs[3 * k:3 * k + 3] for k in range(len(self.sites))]
+        self._cols = [self.dofs[3 * k:3 * k + 3].tolist() for k in range(len(self.sites))]
 
     def loads(self, quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
               f: np.ndarray) -> np.ndarray:
@@ -178,13 +178,16 @@ class LoadEstimator:
         mujoco.mj_comVel(m, d)
         mujoco.mj_tendon(m, d)
         mujoco.mj_rne(m, d, 0, self._bias)
-        tau = self._bias[self._v].copy()
+        tau = self._bias[self._v].tolist()
         jac = self._jac
         for k, (site, fk, cols) in enumerate(zip(self.sites, f.tolist(), self._cols, strict=True)):
-            if fk[0] or fk[1] or fk[2]:
+            fx, fy, fz = fk
+            if fx or fy or fz:
                 mujoco.mj_jacSite(m, d, jac, None, site)
-                tau[3 * k:3 * k + 3] -= f[k] @ jac[:, cols]
-        return tau / d.ten_J[self._arm_index]
+                r0, r1, r2 = jac.tolist()
+                for c, col in enumerate(cols):  # tau -= J^T f, in floats (3 x 3: no BLAS call)
+                    tau[3 * k + c] -= fx * r0[col] + fy * r1[col] + fz * r2[col]
+        return np.array(tau) / d.ten_J[self._arm_index]
 
 
 def _slice(index: np.ndarray) -> slice | np.ndarray:
