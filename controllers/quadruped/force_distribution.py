@@ -26,22 +26,20 @@ def skew(r: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
 
 
-_INDEX = {n: np.arange(n) * 3 for n in range(1, 5)}
-_DIAG = np.diag_indices(6)
-
-
 def grasp_matrix(feet: np.ndarray) -> np.ndarray:
     """``G`` (6, 3n) of the feet ``feet`` (n, 3) [m] relative to the centre of mass."""
-    n = feet.shape[0]
-    g = np.zeros((6, 3 * n))
-    idx = _INDEX[n] if n in _INDEX else np.arange(n) * 3
-    for a in range(3):
-        g[a, idx + a] = 1.0
-    x, y, z = feet[:, 0], feet[:, 1], feet[:, 2]
-    g[3, idx + 1], g[3, idx + 2] = -z, y
-    g[4, idx + 0], g[4, idx + 2] = z, -x
-    g[5, idx + 0], g[5, idx + 1] = -y, x
-    return g
+    rows: list[list[float]] = [[], [], [], [], [], []]
+    for x, y, z in np.asarray(feet, float).tolist():
+        rows[0] += (1.0, 0.0, 0.0)
+        rows[1] += (0.0, 1.0, 0.0)
+        rows[2] += (0.0, 0.0, 1.0)
+        rows[3] += (0.0, -z, y)
+        rows[4] += (z, 0.0, -x)
+        rows[5] += (-y, x, 0.0)
+    return np.array(rows).reshape(6, -1)
+
+
+_DIAG = np.diag_indices(6)
 
 
 def distribute(wrench: np.ndarray, feet: np.ndarray, mu: float, f_min: float) -> np.ndarray:

@@ -273,7 +273,9 @@ def foot_ik(geom: LegGeometry, x: float, z: float) -> tuple[float, float]:
     if math.sin(knee_mid + offset_k) < 0.0:
         delta = -delta
     tk = _wrap_near(delta - offset_k, knee_mid)
-    v = np.array(geom.knee_in_thigh) + _rotate(tk, geom.foot_in_shank)
+    c, s = math.cos(tk), math.sin(tk)  # knee_in_thigh + _rotate(tk, foot_in_shank), in floats
+    f0, f1 = geom.foot_in_shank
+    v = (geom.knee_in_thigh[0] + (f0 * c + f1 * s), geom.knee_in_thigh[1] + (-f0 * s + f1 * c))
     th = _wrap_near(_polar((x, z)) - _polar(v), sh * 0.5 * sum(geom.hip_range))
     return sh * th, sk * tk
 
