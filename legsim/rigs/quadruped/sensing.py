@@ -25,6 +25,7 @@ import numpy as np
 
 from controllers.base import HduMeasurement
 from legsim.config.record import Config
+from legsim.rigs.quadruped.compiled import pyramid_foot_forces
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
@@ -62,7 +63,9 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
 
 
 class FootForces:
-    """`foot_forces`, vectorised over the contacts for a pyramidal cone of condim 3.
+    """`foot_forces` in one compiled call for a pyramidal cone of condim 3.
+
+    The kernel is `legsim.rigs.quadruped.compiled.pyramid_foot_forces`.
 
     MuJoCo's pyramid decoding (what `mj_contactForce` does there): with the
     four edge forces ``e_0..e_3`` of a contact (``efc_force``), the normal
@@ -92,40 +95,11 @@ class FootForces:
             out[:] = 0.0
             return out
         con = data.contact
-        if not self._pyramid:
-            return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
-        leg_of = self.foot_geoms
-        acc = [0.0] * 12
-        geoms, adrs, dims = con.geom.tolist(), con.efc_address.tolist(), con.dim.tolist()
-        frames, mus = None, None
-        efc = data.efc_force
-        for i in range(n):
-            g1, g2 = geoms[i]
-            k = leg_of.get(g2, -1)
-            sign = 1.0  # the force acts on geom2 from geom1
-            if k < 0:
-                k = leg_of.get(g1, -1)
-                sign = -1.0
-                if k < 0:
-                    continue
-            a = adrs[i]
-            if a < 0:
-                continue
-            if dims[i] != 3:
-                return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
-            if frames is None:
-                frames, mus = con.frame.tolist(), con.friction.tolist()
-            e0, e1, e2, e3 = efc[a:a + 4].tolist()
-            mu = mus[i]
-            fn = e0 + e1 + e2 + e3
-            f1 = (e0 - e1) * mu[0]
-            f2 = (e2 - e3) * mu[1]
-            fr = frames[i]
-            j = 3 * k
-            for c in range(3):
-                acc[j + c] += sign * (fn * fr[c] + f1 * fr[3 + c] + f2 * fr[6 + c])
-        out[:] = np.reshape(acc, (4, 3))
-        return out
+        if self._pyramid and pyramid_foot_forces(n, con.geom, con.efc_address, con.dim,
+                                                 con.frame, con.friction, data.efc_force,
+                                                 self._leg_of, out):
+            return out
+        return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
 
 
 class LoadEstimator:
