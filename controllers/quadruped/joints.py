@@ -95,11 +95,11 @@ class QuadJoints:
         """The twelve controllers' compiled sample, where `supported` (set by `reset`)."""
 
     @property
-    def x_D(self) -> list[float]:
-        """Each controller's desired displacement of the last sample (12) [m]."""
+    def x_D(self) -> np.ndarray:
+        """Each controller's desired displacement of the last sample (12,) [m]."""
         if self.compiled is not None:
-            return self.compiled.x_D.tolist()
-        return [c.x_D for c in self.hdus]
+            return self.compiled.x_D
+        return np.array([c.x_D for c in self.hdus])
 
     def references(self, q_ref: Sequence[tuple[float, float, float]]) -> np.ndarray:
         """Piston references (12,) [m] of the legs' joint references."""

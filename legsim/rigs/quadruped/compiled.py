@@ -36,3 +36,36 @@ def pyramid_foot_forces(n, geom, efc_address, dim, frame, friction, efc_force, l
         for c in range(3):
             out[k, c] += sign * (fn * frame[i, c] + f1 * frame[i, 3 + c] + f2 * frame[i, 6 + c])
     return True
+
+
+@njit_cached
+def fill_row(row, t, qpos, qvel, rpy, est, xpos, sites, foot_force, contact, stance, x, v,
+             x_r, x_d, force, states, u, feet0, hdu0):  # pragma: no cover - compiled
+    """The recorded row (`legsim.rigs.quadruped.signals.QUAD_SIGNALS` order) into ``row``.
+
+    ``est`` is (est.height, est.vx, v_des, push_force_y); ``states`` the
+    coupling's rows (x_v, v_v, p_1, p_2, ...); ``feet0`` and ``hdu0`` the
+    columns of the first foot and HDU signal.
+    """
+    row[0] = t
+    for i in range(7):
+        row[1 + i] = qpos[i]
+    for i in range(3):
+        row[8 + i] = rpy[i]
+        row[11 + i] = qvel[i]
+    for i in range(4):
+        row[14 + i] = est[i]
+    for i in range(12):
+        row[18 + i] = qpos[7 + i]
+    for k in range(4):  # x, y, z, fx, fy, fz, contact, stance
+        b = feet0 + 8 * k
+        for c in range(3):
+            row[b + c] = xpos[sites[k], c]
+            row[b + 3 + c] = foot_force[k, c]
+        row[b + 6] = 1.0 if contact[k] else 0.0
+        row[b + 7] = 1.0 if stance[k] else 0.0
+    for i in range(12):  # x_p, v_p, x_r, x_D, F, p_1, p_2, x_v, u
+        b = hdu0 + 9 * i
+        row[b], row[b + 1], row[b + 2] = x[i], v[i], x_r[i]
+        row[b + 3], row[b + 4], row[b + 5] = x_d[i], force[i], states[i, 2]
+        row[b + 6], row[b + 7], row[b + 8] = states[i, 3], states[i, 0], u[i]

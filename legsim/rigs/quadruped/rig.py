@@ -34,14 +34,13 @@ from controllers.quadruped.whole_body import BodyMeasurement, WholeBody
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
+from legsim.rigs.quadruped.compiled import fill_row
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.rigs.quadruped.model import scene_path
 from legsim.rigs.quadruped.sensing import FootForces, QuadSensing
 from legsim.rigs.quadruped.signals import (
     FEET_COLUMN,
-    FOOT_FIELDS,
     HDU_COLUMN,
-    HDU_FIELDS,
     HDU_NAMES,
     QUAD_SIGNALS,
 )
@@ -119,8 +118,7 @@ class QuadrupedRig(Rig):
         self.gyro_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_gyro")])
         self._feet = FootForces(m, self.foot_geoms)
         self._row = np.zeros(len(QUAD_SIGNALS))
-        self._foot_rows = self._row[FEET_COLUMN:HDU_COLUMN].reshape(4, len(FOOT_FIELDS))
-        self._hdu_rows = self._row[HDU_COLUMN:].reshape(12, len(HDU_FIELDS))
+        self._sites = np.array(self.foot_sites, dtype=np.intp)
         self._tendons = np.array([c.tendon for c in self.cyl], dtype=np.intp)
         self._retracted = np.array([c.retracted_length for c in self.cyl])
         self._wrench = np.zeros(6)
@@ -222,27 +220,9 @@ class QuadrupedRig(Rig):
         rows = self.coupling.rows
         rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
         row = self._row
-        qp = d.qpos
-        row[0] = t
-        row[1:8] = qp[:7]
-        row[8:11] = wb.rpy
-        row[11:14] = d.qvel[:3]
-        row[14:18] = wb.height, wb.velocity[0], wb.v_des, fy
-        row[18:30] = qp[7:19]
-        feet = self._foot_rows  # x, y, z, fx, fy, fz, contact, stance
-        feet[:, 0:3] = d.site_xpos[self.foot_sites]
-        feet[:, 3:6] = body.foot_force
-        feet[:, 6] = wb.contact
-        feet[:, 7] = wb.stance
-        h = self._hdu_rows  # x_p, v_p, x_r, x_D, F, p_1, p_2, x_v, u
-        h[:, 0] = x
-        h[:, 1] = v
-        h[:, 2] = self.joints.x_r
-        h[:, 3] = self.joints.x_D
-        h[:, 4] = meas.F
-        h[:, 5:7] = states[:, 2:4]
-        h[:, 7] = states[:, 0]
-        h[:, 8] = u
+        fill_row(row, t, d.qpos, d.qvel, wb.rpy, (wb.height, wb.velocity[0], wb.v_des, fy),
+                 d.site_xpos, self._sites, body.foot_force, wb.contact, wb.stance, x, v,
+                 self.joints.x_r, self.joints.x_D, meas.F, states, u, FEET_COLUMN, HDU_COLUMN)
         return tuple(row.tolist())
 
     def check(self, t: float, row: tuple[float, ...]) -> None:
