@@ -69,3 +69,22 @@ def fill_row(row, t, qpos, qvel, rpy, est, xpos, sites, foot_force, contact, sta
         row[b], row[b + 1], row[b + 2] = x[i], v[i], x_r[i]
         row[b + 3], row[b + 4], row[b + 5] = x_d[i], force[i], states[i, 2]
         row[b + 6], row[b + 7], row[b + 8] = states[i, 3], states[i, 0], u[i]
+
+
+@njit_cached
+def cylinder_loads(bias, dofs, jac, f, arm, out):  # pragma: no cover - compiled
+    """``out = (bias[dofs] - sum_feet J_k^T f_k) / arm`` over each leg's three dofs.
+
+    ``jac`` (4, 3, nv) the feet's Jacobians (read only where the foot's force is
+    not zero), ``f`` (4, 3) the foot forces, ``arm`` (12,) the moment arms.
+    """
+    for k in range(4):
+        fx, fy, fz = f[k, 0], f[k, 1], f[k, 2]
+        touch = fx != 0.0 or fy != 0.0 or fz != 0.0
+        for c in range(3):
+            j = 3 * k + c
+            col = dofs[j]
+            tau = bias[col]
+            if touch:
+                tau -= fx * jac[k, 0, col] + fy * jac[k, 1, col] + fz * jac[k, 2, col]
+            out[j] = tau / arm[j]

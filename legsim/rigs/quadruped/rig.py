@@ -216,7 +216,7 @@ class QuadrupedRig(Rig):
             self._held = (self.joints.references(q_ref), f_ff)
         u = self.joints.update(*self._held, meas)
         x, v, states = self._true
-        u = np.clip(u, -self._u_max, self._u_max)
+        u = np.minimum(np.maximum(u, -self._u_max), self._u_max)  # np.clip, without its overhead
         rows = self.coupling.rows
         rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
         row = self._row

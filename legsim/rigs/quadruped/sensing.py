@@ -25,7 +25,7 @@ import numpy as np
 
 from controllers.base import HduMeasurement
 from legsim.config.record import Config
-from legsim.rigs.quadruped.compiled import pyramid_foot_forces
+from legsim.rigs.quadruped.compiled import cylinder_loads, pyramid_foot_forces
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
@@ -124,10 +124,9 @@ class LoadEstimator:
                                         if int(model.ten_J_colind[a + i]) == dof))
         self._arm_index = np.array(self._arm_index)
         self._bias = np.zeros(model.nv)
-        self._jac = np.zeros((3, model.nv))
         self.data.qpos[2] = 1.0
         self._q, self._v = _slice(self.qadr), _slice(self.dofs)
-        self._cols = [self.dofs[3 * k:3 * k + 3].tolist() for k in range(len(self.sites))]
+        self._jacs = np.zeros((len(self.sites), 3, model.nv))
 
     def loads(self, quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
               f: np.ndarray) -> np.ndarray:
@@ -152,16 +151,14 @@ class LoadEstimator:
         mujoco.mj_comVel(m, d)
         mujoco.mj_tendon(m, d)
         mujoco.mj_rne(m, d, 0, self._bias)
-        tau = self._bias[self._v].tolist()
-        jac = self._jac
-        for k, (site, fk, cols) in enumerate(zip(self.sites, f.tolist(), self._cols, strict=True)):
-            fx, fy, fz = fk
-            if fx or fy or fz:
-                mujoco.mj_jacSite(m, d, jac, None, site)
-                r0, r1, r2 = jac.tolist()
-                for c, col in enumerate(cols):  # tau -= J^T f, in floats (3 x 3: no BLAS call)
-                    tau[3 * k + c] -= fx * r0[col] + fy * r1[col] + fz * r2[col]
-        return np.array(tau) / d.ten_J[self._arm_index]
+        jac = self._jacs
+        for k, site in enumerate(self.sites):
+            fk = f[k]
+            if fk[0] or fk[1] or fk[2]:
+                mujoco.mj_jacSite(m, d, jac[k], None, site)
+        out = np.empty(12)
+        cylinder_loads(self._bias, self.dofs, jac, f, d.ten_J[self._arm_index], out)
+        return out
 
 
 def _slice(index: np.ndarray) -> slice | np.ndarray:
