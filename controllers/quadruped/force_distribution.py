@@ -28,16 +28,18 @@ def skew(r: np.ndarray) -> np.ndarray:
 
 def grasp_matrix(feet: np.ndarray) -> np.ndarray:
     """``G`` (6, 3n) of the feet ``feet`` (n, 3) [m] relative to the centre of mass."""
-    n = feet.shape[0]
-    g = np.zeros((6, 3 * n))
-    idx = np.arange(n) * 3
-    for a in range(3):
-        g[a, idx + a] = 1.0
-    x, y, z = feet[:, 0], feet[:, 1], feet[:, 2]
-    g[3, idx + 1], g[3, idx + 2] = -z, y
-    g[4, idx + 0], g[4, idx + 2] = z, -x
-    g[5, idx + 0], g[5, idx + 1] = -y, x
-    return g
+    rows: list[list[float]] = [[], [], [], [], [], []]
+    for x, y, z in np.asarray(feet, float).tolist():
+        rows[0] += (1.0, 0.0, 0.0)
+        rows[1] += (0.0, 1.0, 0.0)
+        rows[2] += (0.0, 0.0, 1.0)
+        rows[3] += (0.0, -z, y)
+        rows[4] += (z, 0.0, -x)
+        rows[5] += (-y, x, 0.0)
+    return np.array(rows).reshape(6, -1)
+
+
+_DIAG = np.diag_indices(6)
 
 
 def distribute(wrench: np.ndarray, feet: np.ndarray, mu: float, f_min: float) -> np.ndarray:
@@ -54,11 +56,15 @@ def distribute(wrench: np.ndarray, feet: np.ndarray, mu: float, f_min: float) ->
         return np.zeros((0, 3))
     g = grasp_matrix(feet)
     ggt = g @ g.T
-    ggt[np.diag_indices(6)] += 1e-9 * np.trace(ggt)
+    ggt[_DIAG] += 1e-9 * np.trace(ggt)
     f = (g.T @ np.linalg.solve(ggt, wrench)).reshape(n, 3)
-    f[:, 2] = np.maximum(f[:, 2], f_min)
-    t = np.hypot(f[:, 0], f[:, 1])
-    lim = mu * f[:, 2]
-    over = t > lim
-    f[over, :2] *= (lim[over] / t[over])[:, None]
-    return f
+    rows = f.tolist()
+    ts = np.hypot(f[:, 0], f[:, 1]).tolist()
+    for r, t in zip(rows, ts, strict=True):  # the friction cone, foot by foot (a few feet)
+        r[2] = max(r[2], f_min)
+        lim = mu * r[2]
+        if t > lim:
+            k = lim / t
+            r[0] *= k
+            r[1] *= k
+    return np.array(rows)

@@ -120,10 +120,10 @@ class BodyMeasurement:
     foot_force: np.ndarray
 
 
-def _rot_rp(roll: float, pitch: float) -> np.ndarray:
-    """``R_rp = R_y(pitch) R_x(roll)``: trunk -> level frame."""
+def _rot_rp(roll: float, pitch: float) -> tuple[tuple[float, float, float], ...]:
+    """``R_rp = R_y(pitch) R_x(roll)``: trunk -> level frame, its rows as floats."""
     cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    return np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
+    return ((cp, sp * sr, sp * cr), (0.0, cr, -sr), (-sp, cp * sr, cp * cr))
 
 
 class WholeBody:
@@ -168,33 +168,50 @@ class WholeBody:
         self.lost: int | None = None
         self._miss = np.zeros(4)
         self._shift = np.zeros(3)
+        self._hip = [leg.hip.tolist() for leg in legs]
+        self._sign = [leg.sign.tolist() for leg in legs]
 
-    def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray) -> None:
+    def _estimate(self, m: BodyMeasurement, rrp, feet_h: list, w: list[float]) -> None:
         c = self.contact
         if not c.any():
             return
-        idx = np.nonzero(c)[0]
-        self.height = float(self.s.foot_radius - feet_h[idx, 2].mean())
-        wx, wy, wz = (rrp @ m.gyro).tolist()
-        v = np.zeros(3)
+        idx = np.nonzero(c)[0].tolist()
+        n = len(idx)
+        h = 0.0
         for i in idx:
-            leg = self.legs[i]
-            v_t = leg.sign * (self._jac[i] @ m.qd[i])
-            px, py, pz = feet_h[i].tolist()
-            v -= (wy * pz - wz * py, wz * px - wx * pz, wx * py - wy * px)
-            v -= rrp @ v_t
-        self.velocity += self._a_v * (v / idx.size - self.velocity)
+            h += feet_h[i][2]
+        self.height = float(self.s.foot_radius - h / n)
+        wx, wy, wz = w
+        v0 = v1 = v2 = 0.0
+        qd = m.qd.tolist()
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
+        for i in idx:
+            (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = self._jac[i]
+            g0, g1, g2 = self._sign[i]
+            d0, d1, d2 = qd[i]
+            t0 = g0 * (j00 * d0 + j01 * d1 + j02 * d2)  # v_t = sign (J q')
+            t1 = g1 * (j10 * d0 + j11 * d1 + j12 * d2)
+            t2 = g2 * (j20 * d0 + j21 * d1 + j22 * d2)
+            px, py, pz = feet_h[i]
+            v0 -= wy * pz - wz * py
+            v1 -= wz * px - wx * pz
+            v2 -= wx * py - wy * px
+            v0 -= a0 * t0 + a1 * t1 + a2 * t2  # R_rp v_t
+            v1 -= b0 * t0 + b1 * t1 + b2 * t2
+            v2 -= c0 * t0 + c1 * t1 + c2 * t2
+        a = self._a_v
+        u0, u1, u2 = self.velocity.tolist()
+        self.velocity[:] = (u0 + a * (v0 / n - u0), u1 + a * (v1 / n - u1),
+                            u2 + a * (v2 / n - u2))
 
-    def _wrench(self, rrp: np.ndarray, gyro: np.ndarray) -> np.ndarray:
+    def _wrench(self, w: list[float]) -> np.ndarray:
         s = self.s
         roll, pitch, yaw = self.rpy
-        w = rrp @ gyro
-        v = self.velocity
-        f = np.array([s.d_xy * s.mass * (self.v_des - v[0]), -s.d_xy * s.mass * v[1],
-                      s.mass * G + s.k_z * (s.height - self.height) - s.d_z * v[2]])
-        mom = np.array([-s.k_att * roll - s.d_att * w[0], -s.k_att * pitch - s.d_att * w[1],
-                        -s.d_yaw * w[2]])
-        return np.concatenate([f, mom])
+        v0, v1, v2 = self.velocity.tolist()
+        return np.array([s.d_xy * s.mass * (self.v_des - v0), -s.d_xy * s.mass * v1,
+                         s.mass * G + s.k_z * (s.height - self.height) - s.d_z * v2,
+                         -s.k_att * roll - s.d_att * w[0], -s.k_att * pitch - s.d_att * w[1],
+                         -s.d_yaw * w[2]])
 
     def _stand(self) -> None:
         """Standing: every foot in stance, unless one lost its foothold (module doc)."""
@@ -258,33 +275,59 @@ class WholeBody:
             self._yaw0 = yaw
         rrp = _rot_rp(roll, pitch)
         qs = m.q.tolist()
-        feet_t = np.array([leg.hip + leg.sign * qk.foot_position(leg, qs[i])
-                           for i, leg in enumerate(self.legs)])
-        self._jac = [qk.foot_jacobian(leg, qs[i]) for i, leg in enumerate(self.legs)]
-        feet_h = feet_t @ rrp.T
+        legs = self.legs
+        feet_h, jac = [], []
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
+        for i, leg in enumerate(legs):
+            p, j = qk.foot_point_and_jacobian(leg, qs[i])
+            h, g = self._hip[i], self._sign[i]
+            x, y, z = h[0] + g[0] * p[0], h[1] + g[1] * p[1], h[2] + g[2] * p[2]
+            feet_h.append((a0 * x + a1 * y + a2 * z, b0 * x + b1 * y + b2 * z,
+                           c0 * x + c1 * y + c2 * z))  # R_rp p
+            jac.append(j)
+        self._jac = jac
         self.contact = m.foot_force[:, 2] > s.contact_force
-        self._estimate(m, rrp, feet_h)
+        g0, g1, g2 = m.gyro.tolist()
+        w = [a0 * g0 + a1 * g1 + a2 * g2, b0 * g0 + b1 * g1 + b2 * g2,
+             c0 * g0 + c1 * g1 + c2 * g2]
+        self._estimate(m, rrp, feet_h, w)
         self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
         self._gait(t)
         use = self.stance & self.contact
         if not use.any():
             use = self.stance
         f = np.zeros((4, 3))
-        f[use] = distribute(self._wrench(rrp, m.gyro), feet_h[use], s.mu, s.f_min)
+        used = use.tolist()
+        f[use] = distribute(self._wrench(w), np.array([feet_h[i] for i in range(4) if used[i]]),
+                            s.mu, s.f_min)
         self.f_des = f
+        return self._joint_targets(qs, jac, used, rrp, f.tolist())
+
+    def _joint_targets(self, qs, jac, used, rrp, f_l) -> tuple[np.ndarray, np.ndarray]:
+        """Joint references from ``p_ref`` and feedforward loads ``-J_c^T f`` (see `update`)."""
+        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
         q_ref = []
-        loads = np.zeros(12)
-        p_t = self.p_ref @ rrp  # rows: R_rp^T p
-        f_t = f @ rrp
+        loads = [0.0] * 12
+        p_ref = self.p_ref.tolist()
         for i, leg in enumerate(self.legs):
+            h, g = self._hip[i], self._sign[i]
+            x, y, z = p_ref[i]  # R_rp^T p, then to the canonical frame
+            pt = (a0 * x + b0 * y + c0 * z, a1 * x + b1 * y + c1 * z, a2 * x + b2 * y + c2 * z)
             try:
-                q = qk.foot_ik(leg, leg.sign * (p_t[i] - leg.hip))
+                q = qk.foot_ik(leg, (g[0] * (pt[0] - h[0]), g[1] * (pt[1] - h[1]),
+                                     g[2] * (pt[2] - h[2])))
             except ValueError:
                 q = self.q_ref[i]
             q_ref.append(q)
-            if use[i]:
-                arms = qk.moment_arms(leg, qs[i])
-                loads[3 * i:3 * i + 3] = -(self._jac[i].T @ (leg.sign * f_t[i])) / arms
+            if used[i]:
+                arms = qk.moment_arms(leg, qs[i]).tolist()
+                x, y, z = f_l[i]
+                y0 = g[0] * (a0 * x + b0 * y + c0 * z)  # sign R_rp^T f
+                y1 = g[1] * (a1 * x + b1 * y + c1 * z)
+                y2 = g[2] * (a2 * x + b2 * y + c2 * z)
+                (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = jac[i]
+                loads[3 * i] = -(j00 * y0 + j10 * y1 + j20 * y2) / arms[0]  # -J^T f / r
+                loads[3 * i + 1] = -(j01 * y0 + j11 * y1 + j21 * y2) / arms[1]
+                loads[3 * i + 2] = -(j02 * y0 + j12 * y1 + j22 * y2) / arms[2]
         self.q_ref = q_ref
-        return np.array(q_ref), loads
-
+        return np.array(q_ref), np.array(loads)

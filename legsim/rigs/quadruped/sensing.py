@@ -25,6 +25,7 @@ import numpy as np
 
 from controllers.base import HduMeasurement
 from legsim.config.record import Config
+from legsim.rigs.quadruped.compiled import cylinder_loads, pyramid_foot_forces
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
@@ -36,7 +37,9 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
     """Ground force on each foot, world frame, into ``out`` (4, 3) [N].
 
     Sum of `mj_contactForce` over each foot's contacts, rotated from the
-    contact frame (rows: normal, tangent 1, tangent 2) to the world.
+    contact frame (rows: normal, tangent 1, tangent 2) to the world. With a
+    pyramidal cone and condim 3 (the quadruped's), `FootForces` does the same
+    from ``efc_force`` at once.
     """
     out[:] = 0.0
     n = data.ncon
@@ -57,6 +60,46 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
         mujoco.mj_contactForce(model, data, i, wrench)
         out[k] += sign * (wrench[:3] @ frames[i].reshape(3, 3))
     return out
+
+
+class FootForces:
+    """`foot_forces` in one compiled call for a pyramidal cone of condim 3.
+
+    The kernel is `legsim.rigs.quadruped.compiled.pyramid_foot_forces`.
+
+    MuJoCo's pyramid decoding (what `mj_contactForce` does there): with the
+    four edge forces ``e_0..e_3`` of a contact (``efc_force``), the normal
+    force is ``e_0 + e_1 + e_2 + e_3``, the tangential ones ``(e_0 - e_1) mu_1``
+    and ``(e_2 - e_3) mu_2``. Any other cone or condim takes `foot_forces`.
+
+    Args:
+        model: The model (its cone is read once).
+        foot_geoms: Foot geom id -> leg index.
+    """
+
+    def __init__(self, model: mujoco.MjModel, foot_geoms: dict[int, int]):
+        self.model = model
+        self.foot_geoms = foot_geoms
+        self._leg_of = np.full(model.ngeom, -1, dtype=np.intp)
+        for g, k in foot_geoms.items():
+            self._leg_of[g] = k
+        self._pyramid = int(model.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL)
+        self.out = np.zeros((4, 3))
+        self._wrench = np.zeros(6)
+
+    def __call__(self, data: mujoco.MjData) -> np.ndarray:
+        """The (4, 3) foot forces [N], world frame (the same array each call)."""
+        out = self.out
+        n = data.ncon
+        if not n:
+            out[:] = 0.0
+            return out
+        con = data.contact
+        if self._pyramid and pyramid_foot_forces(n, con.geom, con.efc_address, con.dim,
+                                                 con.frame, con.friction, data.efc_force,
+                                                 self._leg_of, out):
+            return out
+        return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
 
 
 class LoadEstimator:
@@ -81,8 +124,9 @@ class LoadEstimator:
                                         if int(model.ten_J_colind[a + i]) == dof))
         self._arm_index = np.array(self._arm_index)
         self._bias = np.zeros(model.nv)
-        self._jac = np.zeros((3, model.nv))
         self.data.qpos[2] = 1.0
+        self._q, self._v = _slice(self.qadr), _slice(self.dofs)
+        self._jacs = np.zeros((len(self.sites), 3, model.nv))
 
     def loads(self, quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
               f: np.ndarray) -> np.ndarray:
@@ -96,25 +140,33 @@ class LoadEstimator:
             f: Ground force on each foot, world (4, 3) [N].
         """
         m, d = self.model, self.data
-        d.qpos[3:7] = quat
-        d.qpos[self.qadr] = q
-        d.qvel[:] = 0.0
-        d.qvel[3:6] = gyro
-        d.qvel[self.dofs] = qd
+        qpos, qvel = d.qpos, d.qvel
+        qpos[3:7] = quat
+        qpos[self._q] = q
+        qvel[:] = 0.0
+        qvel[3:6] = gyro
+        qvel[self._v] = qd
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_comVel(m, d)
         mujoco.mj_tendon(m, d)
         mujoco.mj_rne(m, d, 0, self._bias)
-        tau = self._bias[self.dofs].copy()
-        jac = self._jac
+        jac = self._jacs
         for k, site in enumerate(self.sites):
             fk = f[k]
             if fk[0] or fk[1] or fk[2]:
-                mujoco.mj_jacSite(m, d, jac, None, site)
-                cols = self.dofs[3 * k:3 * k + 3]
-                tau[3 * k:3 * k + 3] -= fk @ jac[:, cols]
-        return tau / d.ten_J[self._arm_index]
+                mujoco.mj_jacSite(m, d, jac[k], None, site)
+        out = np.empty(12)
+        cylinder_loads(self._bias, self.dofs, jac, f, d.ten_J[self._arm_index], out)
+        return out
+
+
+def _slice(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` as a slice where it is a contiguous run (cheaper to index with)."""
+    a = int(index[0])
+    if np.array_equal(index, np.arange(a, a + index.size)):
+        return slice(a, a + index.size)
+    return index
 
 
 class QuadSensing:
@@ -132,13 +184,51 @@ class QuadSensing:
         hdu = dataclasses.replace(cfg.record("sensors", SensorParams), force_noise=0.0,
                                   force_bandwidth=0.0)
         self.hdus = tuple(HduSensors(hdu, dt, n, sensor_rng(seed, i)) for i in range(12))
+        self.ideal = all(h.ideal for h in self.hdus)
         self.estimator = LoadEstimator(model)
         self.loads = np.zeros(12)
 
     def read(self, k: int, x: np.ndarray, v: np.ndarray, p1: np.ndarray, p2: np.ndarray,
              quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
-             f: np.ndarray) -> list[HduMeasurement]:
-        """The twelve HDUs' measurements of sample ``k`` from the true signals."""
+             f: np.ndarray) -> QuadMeasured:
+        """The twelve HDUs' measurements of sample ``k`` from the true signals.
+
+        With ideal HDU sensors they are the true signals (and the load
+        estimate), untouched, as `HduSensors.read` would hand them on.
+        """
         self.loads = loads = self.estimator.loads(quat, gyro, q, qd, f)
+        if self.ideal:
+            return QuadMeasured(x, v, loads, p1, p2)
         hs = self.hdus
-        return [hs[i].read(k, x[i], v[i], loads[i], p1[i], p2[i]) for i in range(12)]
+        return QuadMeasured.of([hs[i].read(k, float(x[i]), float(v[i]), loads[i],
+                                           float(p1[i]), float(p2[i])) for i in range(12)])
+
+
+class QuadMeasured:
+    """The twelve HDUs' measurements: arrays (12,) ``x``, ``v``, ``F``, ``p_1``, ``p_2``.
+
+    Indexing gives HDU ``i``'s `HduMeasurement` (built on first use).
+    """
+
+    __slots__ = ("x", "v", "F", "p_1", "p_2", "_list")
+
+    def __init__(self, x, v, F, p_1, p_2, hdus: list[HduMeasurement] | None = None):
+        self.x, self.v, self.F, self.p_1, self.p_2 = x, v, F, p_1, p_2
+        self._list = hdus
+
+    @classmethod
+    def of(cls, ms: list[HduMeasurement]) -> QuadMeasured:
+        """The record of twelve `HduMeasurement`."""
+        return cls(np.array([m.x_p for m in ms]), np.array([m.v_p for m in ms]),
+                   np.array([m.F for m in ms]), np.array([m.p_1 for m in ms]),
+                   np.array([m.p_2 for m in ms]), ms)
+
+    def __getitem__(self, i: int) -> HduMeasurement:
+        if self._list is None:
+            x, v, F = self.x.tolist(), self.v.tolist(), self.F.tolist()
+            p1, p2 = np.asarray(self.p_1).tolist(), np.asarray(self.p_2).tolist()
+            self._list = [HduMeasurement(x[j], v[j], F[j], p1[j], p2[j]) for j in range(len(x))]
+        return self._list[i]
+
+    def __len__(self) -> int:
+        return len(self.x)

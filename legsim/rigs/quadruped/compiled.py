@@ -1,0 +1,90 @@
+"""The quadruped's foot forces in one compiled call (numba): see `sensing.FootForces`."""
+
+from __future__ import annotations
+
+from legsim.hydraulics.jitcache import njit_cached
+
+
+@njit_cached
+def pyramid_foot_forces(n, geom, efc_address, dim, frame, friction, efc_force, leg_of,
+                        out):  # pragma: no cover - compiled
+    """Sum each foot's contact forces (world) into ``out`` (4, 3) [N]; False if one is not 3-D.
+
+    Pyramidal cone, condim 3: normal ``e_0 + e_1 + e_2 + e_3``, tangential
+    ``(e_0 - e_1) mu_1`` and ``(e_2 - e_3) mu_2`` (MuJoCo's pyramid decoding),
+    rotated by the contact frame (rows: normal, tangent 1, tangent 2); the
+    force acts on geom2 from geom1.
+    """
+    out[:, :] = 0.0
+    for i in range(n):
+        k = leg_of[geom[i, 1]]
+        sign = 1.0
+        if k < 0:
+            k = leg_of[geom[i, 0]]
+            sign = -1.0
+            if k < 0:
+                continue
+        a = efc_address[i]
+        if a < 0:
+            continue
+        if dim[i] != 3:
+            return False
+        e0, e1, e2, e3 = efc_force[a], efc_force[a + 1], efc_force[a + 2], efc_force[a + 3]
+        fn = e0 + e1 + e2 + e3
+        f1 = (e0 - e1) * friction[i, 0]
+        f2 = (e2 - e3) * friction[i, 1]
+        for c in range(3):
+            out[k, c] += sign * (fn * frame[i, c] + f1 * frame[i, 3 + c] + f2 * frame[i, 6 + c])
+    return True
+
+
+@njit_cached
+def fill_row(row, t, qpos, qvel, rpy, est, xpos, sites, foot_force, contact, stance, x, v,
+             x_r, x_d, force, states, u, feet0, hdu0):  # pragma: no cover - compiled
+    """The recorded row (`legsim.rigs.quadruped.signals.QUAD_SIGNALS` order) into ``row``.
+
+    ``est`` is (est.height, est.vx, v_des, push_force_y); ``states`` the
+    coupling's rows (x_v, v_v, p_1, p_2, ...); ``feet0`` and ``hdu0`` the
+    columns of the first foot and HDU signal.
+    """
+    row[0] = t
+    for i in range(7):
+        row[1 + i] = qpos[i]
+    for i in range(3):
+        row[8 + i] = rpy[i]
+        row[11 + i] = qvel[i]
+    for i in range(4):
+        row[14 + i] = est[i]
+    for i in range(12):
+        row[18 + i] = qpos[7 + i]
+    for k in range(4):  # x, y, z, fx, fy, fz, contact, stance
+        b = feet0 + 8 * k
+        for c in range(3):
+            row[b + c] = xpos[sites[k], c]
+            row[b + 3 + c] = foot_force[k, c]
+        row[b + 6] = 1.0 if contact[k] else 0.0
+        row[b + 7] = 1.0 if stance[k] else 0.0
+    for i in range(12):  # x_p, v_p, x_r, x_D, F, p_1, p_2, x_v, u
+        b = hdu0 + 9 * i
+        row[b], row[b + 1], row[b + 2] = x[i], v[i], x_r[i]
+        row[b + 3], row[b + 4], row[b + 5] = x_d[i], force[i], states[i, 2]
+        row[b + 6], row[b + 7], row[b + 8] = states[i, 3], states[i, 0], u[i]
+
+
+@njit_cached
+def cylinder_loads(bias, dofs, jac, f, arm, out):  # pragma: no cover - compiled
+    """``out = (bias[dofs] - sum_feet J_k^T f_k) / arm`` over each leg's three dofs.
+
+    ``jac`` (4, 3, nv) the feet's Jacobians (read only where the foot's force is
+    not zero), ``f`` (4, 3) the foot forces, ``arm`` (12,) the moment arms.
+    """
+    for k in range(4):
+        fx, fy, fz = f[k, 0], f[k, 1], f[k, 2]
+        touch = fx != 0.0 or fy != 0.0 or fz != 0.0
+        for c in range(3):
+            j = 3 * k + c
+            col = dofs[j]
+            tau = bias[col]
+            if touch:
+                tau -= fx * jac[k, 0, col] + fy * jac[k, 1, col] + fz * jac[k, 2, col]
+            out[j] = tau / arm[j]
