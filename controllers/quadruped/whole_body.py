@@ -168,6 +168,7 @@ class WholeBody:
         self.lost: int | None = None
         self._miss = np.zeros(4)
         self._shift = np.zeros(3)
+        self._out: int | None = None  # standing: the foot the distribution leaves out
 
     def _estimate(self, m: BodyMeasurement, rrp: np.ndarray, feet_h: np.ndarray) -> None:
         c = self.contact
@@ -202,10 +203,15 @@ class WholeBody:
         if self.lost is None:
             miss = self.stance & ~self.contact
             self._miss = np.where(miss, self._miss + self.dt, 0.0)
+            if self._out is None and int(miss.sum()) == 1:  # one foot unloaded, three touch
+                self._out = int(np.nonzero(miss)[0][0])
+            elif self._out is not None and self.contact[self._out]:
+                self._out = None  # it touches again before loss_delay: no loss
             lost = np.nonzero(self._miss > s.loss_delay)[0]
             if lost.size and int(self.contact.sum()) >= 2:
                 self.lost = int(lost[0])
                 self.stance[self.lost] = False
+                self._out = self.lost
         if self.lost is None:
             return
         keep = np.arange(4) != self.lost
@@ -267,6 +273,9 @@ class WholeBody:
         self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
         self._gait(t)
         use = self.stance & self.contact
+        if self._out is not None:  # lost foothold: the other three carry, touching or not
+            use = self.stance.copy()
+            use[self._out] = False
         if not use.any():
             use = self.stance
         f = np.zeros((4, 3))

@@ -37,11 +37,23 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
 
     Sum of `mj_contactForce` over each foot's contacts, rotated from the
     contact frame (rows: normal, tangent 1, tangent 2) to the world.
+
+    Read after ``mj_step1``: the contacts are the current ones, but
+    ``efc_force`` is still the previous ``mj_step2``'s, laid out for the
+    previous contact set (or unset arena memory). When a contact comes or
+    goes the rows no longer match and ``mj_contactForce`` returns another
+    contact's force or NaN; so the constraint forces are solved here at the
+    current state and the held actuator forces (``mj_fwdActuation``,
+    ``mj_fwdAcceleration``, ``mj_fwdConstraint``; ``mj_step2`` repeats them
+    with the new forces, the state is not advanced).
     """
     out[:] = 0.0
     n = data.ncon
     if not n:
         return out
+    mujoco.mj_fwdActuation(model, data)
+    mujoco.mj_fwdAcceleration(model, data)
+    mujoco.mj_fwdConstraint(model, data)
     con = data.contact
     geoms = con.geom.tolist()
     frames = con.frame
