@@ -185,3 +185,16 @@ def test_supply_sags_while_the_twelve_hdus_draw_more_than_the_pump_and_recovers(
     net = period * (q_pump[1:] - q_draw[:-1])
     assert np.diff(v) == pytest.approx(net, abs=1e-12)
     assert v[-1] - v[0] == pytest.approx(net.sum(), abs=1e-11)  # of 2.3e-5 m^3 stored
+
+
+def test_leg_loss_under_impedance_stands_on_three_feet():
+    # measured 2026-12-17 on the shared supply: peak roll 13.6 deg, pitch 8.7 deg (FL or HR,
+    # ideal or lab sensors, loss at 1.0 or 1.37 s); the limit leaves 6 deg, the fall is at 30
+    out = _run("quad-leg-loss", {"sim.duration": 1.8, "quad.leg_loss_time": 0.3})
+    s = out.result.signals
+    assert not out.metrics["fall"]
+    tilt = np.degrees(np.maximum(np.abs(s["trunk.roll"]), np.abs(s["trunk.pitch"])))
+    assert tilt.max() < 20.0
+    assert s["FL.foot.fz"][-1] == 0.0  # its ground is gone
+    three = sum(s[f"{leg}.foot.fz"][-1] for leg in ("FR", "HL", "HR"))
+    assert three == pytest.approx(MASS * G, rel=0.05)  # the other three carry the weight

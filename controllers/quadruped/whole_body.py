@@ -283,7 +283,7 @@ class WholeBody:
         self.f_des = f
         q_ref = []
         loads = np.zeros(12)
-        p_t = self.p_ref @ rrp  # rows: R_rp^T p
+        p_t = self.p_ref @ rrp if self._out is None else self.p_ref.copy()  # rows: R_rp^T p
         f_t = f @ rrp
         for i, leg in enumerate(self.legs):
             try:
