@@ -23,12 +23,18 @@ and pitch: z up, x along the heading):
 5. Each leg's reference point and ground force go to `QuadJoints`
    (inverse kinematics, the force as each HDU's feedforward load).
 
-**Lost foothold** (standing only): a stance foot without contact for
-``loss_delay`` while at least two others touch is taken out of the stance
-set; its leg is lifted by ``swing_height``, and the trunk is moved over the
-centroid of the remaining feet (the stance references shift the other way,
-at ``shift_speed``), so that the centre of mass gets inside their support
-triangle instead of on its edge.
+**Lost foothold** (standing only): the one stance foot that stops touching
+while the other three touch is left out of the distribution at once (the
+other three carry the wrench, touching or not); after ``loss_delay``
+without contact it is taken out of the stance set, its leg is lifted by
+``swing_height``, and the trunk is moved over the centroid of the remaining
+feet (the stance references shift the other way, at ``shift_speed``), so
+that the centre of mass gets inside their support triangle instead of on
+its edge. Meanwhile the stance references stay in the trunk frame (no
+``R_rp^T`` tilt compensation): the trunk tips about the diagonal of the two
+feet beside the lost one, and the opposite foot chasing the ground would
+push it further over (27 deg of the 30 deg fall limit with it, 14 deg
+without); it lands back level once the centre of mass is inside.
 """
 
 from __future__ import annotations
@@ -98,7 +104,7 @@ class WholeBodySettings:
     velocity_filter: float = 10.0
     contact_force: float = 20.0
     loss_delay: float = 0.03
-    shift_speed: float = 0.5
+    shift_speed: float = 1.0
 
 
 @dataclass(frozen=True, slots=True)

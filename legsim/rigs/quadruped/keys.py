@@ -65,7 +65,7 @@ QUAD_KEYS: tuple[Key, ...] = (
         0.0, 1e4),
     Key("quad.loss_delay", 0.03, "s", "standing: time without contact that makes a stance foot "
         "lost (its leg lifts, the trunk moves over the other three)", 0.0, 10.0),
-    Key("quad.shift_speed", 0.5, "m/s", "speed of the trunk's shift over the remaining feet",
+    Key("quad.shift_speed", 1.0, "m/s", "speed of the trunk's shift over the remaining feet",
         0.0, 10.0),
     Key("quad.push_force", 0.0, "N", "lateral force on the trunk (+y pushes left)",
         -1e4, 1e4),
