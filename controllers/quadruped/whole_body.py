@@ -23,12 +23,18 @@ and pitch: z up, x along the heading):
 5. Each leg's reference point and ground force go to `QuadJoints`
    (inverse kinematics, the force as each HDU's feedforward load).
 
-**Lost foothold** (standing only): a stance foot without contact for
-``loss_delay`` while at least two others touch is taken out of the stance
-set; its leg is lifted by ``swing_height``, and the trunk is moved over the
-centroid of the remaining feet (the stance references shift the other way,
-at ``shift_speed``), so that the centre of mass gets inside their support
-triangle instead of on its edge.
+**Lost foothold** (standing only): the one stance foot that stops touching
+while the other three touch is left out of the distribution at once (the
+other three carry the wrench, touching or not); after ``loss_delay``
+without contact it is taken out of the stance set, its leg is lifted by
+``swing_height``, and the trunk is moved over the centroid of the remaining
+feet (the stance references shift the other way, at ``shift_speed``), so
+that the centre of mass gets inside their support triangle instead of on
+its edge. Meanwhile the stance references stay in the trunk frame (no
+``R_rp^T`` tilt compensation): the trunk tips about the diagonal of the two
+feet beside the lost one, and the opposite foot chasing the ground would
+push it further over (27 deg of the 30 deg fall limit with it, 14 deg
+without); it lands back level once the centre of mass is inside.
 """
 
 from __future__ import annotations
@@ -98,7 +104,7 @@ class WholeBodySettings:
     velocity_filter: float = 10.0
     contact_force: float = 20.0
     loss_delay: float = 0.03
-    shift_speed: float = 0.5
+    shift_speed: float = 1.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -170,6 +176,7 @@ class WholeBody:
         self._shift = np.zeros(3)
         self._hip = [leg.hip.tolist() for leg in legs]
         self._sign = [leg.sign.tolist() for leg in legs]
+        self._out: int | None = None  # standing: the foot the distribution leaves out
 
     def _estimate(self, m: BodyMeasurement, rrp, feet_h: list, w: list[float]) -> None:
         c = self.contact
@@ -219,10 +226,15 @@ class WholeBody:
         if self.lost is None:
             miss = self.stance & ~self.contact
             self._miss = np.where(miss, self._miss + self.dt, 0.0)
+            if self._out is None and int(miss.sum()) == 1:  # one foot unloaded, three touch
+                self._out = int(np.nonzero(miss)[0][0])
+            elif self._out is not None and self.contact[self._out]:
+                self._out = None  # it touches again before loss_delay: no loss
             lost = np.nonzero(self._miss > s.loss_delay)[0]
             if lost.size and int(self.contact.sum()) >= 2:
                 self.lost = int(lost[0])
                 self.stance[self.lost] = False
+                self._out = self.lost
         if self.lost is None:
             return
         keep = np.arange(4) != self.lost
@@ -294,6 +306,9 @@ class WholeBody:
         self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
         self._gait(t)
         use = self.stance & self.contact
+        if self._out is not None:  # lost foothold: the other three carry, touching or not
+            use = self.stance.copy()
+            use[self._out] = False
         if not use.any():
             use = self.stance
         f = np.zeros((4, 3))
@@ -309,10 +324,12 @@ class WholeBody:
         q_ref = []
         loads = [0.0] * 12
         p_ref = self.p_ref.tolist()
+        upright = self._out is None  # a foot out: the references stay in the trunk frame
         for i, leg in enumerate(self.legs):
             h, g = self._hip[i], self._sign[i]
             x, y, z = p_ref[i]  # R_rp^T p, then to the canonical frame
-            pt = (a0 * x + b0 * y + c0 * z, a1 * x + b1 * y + c1 * z, a2 * x + b2 * y + c2 * z)
+            pt = ((a0 * x + b0 * y + c0 * z, a1 * x + b1 * y + c1 * z,
+                   a2 * x + b2 * y + c2 * z) if upright else (x, y, z))
             try:
                 q = qk.foot_ik(leg, (g[0] * (pt[0] - h[0]), g[1] * (pt[1] - h[1]),
                                      g[2] * (pt[2] - h[2])))

@@ -32,6 +32,13 @@ from legsim.sensors.suite import HduSensors, sensor_rng
 from legsim.sim.model import element_id
 
 
+def solve_constraint_forces(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """``efc_force`` for the current contacts and the held controls (after ``mj_step1``)."""
+    mujoco.mj_fwdActuation(model, data)
+    mujoco.mj_fwdAcceleration(model, data)
+    mujoco.mj_fwdConstraint(model, data)
+
+
 def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int, int],
                 out: np.ndarray, wrench: np.ndarray) -> np.ndarray:
     """Ground force on each foot, world frame, into ``out`` (4, 3) [N].
@@ -40,11 +47,20 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
     contact frame (rows: normal, tangent 1, tangent 2) to the world. With a
     pyramidal cone and condim 3 (the quadruped's), `FootForces` does the same
     from ``efc_force`` at once.
+
+    Read after ``mj_step1``: the contacts are the current ones, but
+    ``efc_force`` is still the previous ``mj_step2``'s, laid out for the
+    previous contact set (or unset arena memory). When a contact comes or
+    goes the rows no longer match and ``mj_contactForce`` returns another
+    contact's force or NaN; so the constraint forces are solved here at the
+    current state and the held actuator forces (`solve_constraint_forces`;
+    ``mj_step2`` repeats them with the new forces, the state is not advanced).
     """
     out[:] = 0.0
     n = data.ncon
     if not n:
         return out
+    solve_constraint_forces(model, data)
     con = data.contact
     geoms = con.geom.tolist()
     frames = con.frame
@@ -95,6 +111,7 @@ class FootForces:
             out[:] = 0.0
             return out
         con = data.contact
+        solve_constraint_forces(self.model, data)  # see `foot_forces`: the current contacts
         if self._pyramid and pyramid_foot_forces(n, con.geom, con.efc_address, con.dim,
                                                  con.frame, con.friction, data.efc_force,
                                                  self._leg_of, out):
