@@ -102,14 +102,14 @@ class QuadJoints:
         return x + self.compliance[i] * f
 
     def reset(self, x_r: np.ndarray, f_ff: np.ndarray,
-              measurement: Sequence[HduMeasurement]) -> None:
+              measurement: Sequence[HduMeasurement], foot_force=None) -> None:
         """Initialise every controller from its first reference and measurement."""
         for i, c in enumerate(self.hdus):
             c.reset(self._reference(i, float(x_r[i]), float(f_ff[i])), measurement[i])
 
     def update(self, x_r: np.ndarray, f_ff: np.ndarray,
-               measurement: Sequence[HduMeasurement]) -> list[float]:
-        """One sample of the twelve controllers: valve commands [V]."""
+               measurement: Sequence[HduMeasurement], foot_force=None) -> list[float]:
+        """One sample of the twelve controllers: valve commands [V] (``foot_force`` unused)."""
         self.f_ff = f_ff
         out = []
         xs = self.x_r

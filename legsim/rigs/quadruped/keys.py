@@ -45,6 +45,14 @@ QUAD_KEYS: tuple[Key, ...] = (
     Key("quad.period", 0.5, "s", "trot cycle", 0.1, 5.0),
     Key("quad.duty", 0.6, "-", "stance fraction of the trot cycle", 0.3, 0.9),
     Key("quad.swing_height", 0.08, "m", "swing foot lift", 0.0, 0.3),
+    Key("quad.swing_mode", "position", "", "hybrid legs under a force-school controller.mode: "
+        "'position' runs the position mode on a leg while its measured foot force says swing "
+        "(controllers.quadruped.hybrid), 'same' runs controller.mode throughout; the paper's "
+        "modes are never switched", choices=("position", "same")),
+    Key("quad.touchdown_force", 30.0, "N", "hybrid legs: measured vertical foot force above "
+        "which a leg switches to its stance mode", 0.0, 1e4),
+    Key("quad.liftoff_force", 10.0, "N", "hybrid legs: measured vertical foot force below "
+        "which a leg switches to the position mode", 0.0, 1e4),
     Key("quad.raibert_gain", 0.05, "s", "k of the foot placement p_hip + v T_st/2 + k (v - v_des)",
         0.0, 1.0),
     Key("quad.speed", 0.0, "m/s", "forward speed reference from quad.speed_time on", -2.0, 2.0),

@@ -35,6 +35,7 @@ from controllers.quadruped.whole_body import BodyMeasurement, WholeBody
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
+from legsim.rigs.quadruped.control import hybrid_joints
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.rigs.quadruped.model import scene_path
 from legsim.rigs.quadruped.sensing import QuadSensing, foot_forces
@@ -82,6 +83,7 @@ class QuadrupedRig(Rig):
                                            s["foot_stiffness_z"]]),
                                  np.array([s["foot_damping_x"], s["foot_damping_y"],
                                            s["foot_damping_z"]]))
+        self.joints = hybrid_joints(cfg, self.joints, models, 1.0 / rate, (0.0, 0.9, -1.8))
         self.body_every = max(1, round(rate / s["body_rate"]))
         self.drop_height = s["drop_height"]
         self.push = (s["push_force"], s["push_time"], s["push_time"] + s["push_duration"])
@@ -165,7 +167,7 @@ class QuadrupedRig(Rig):
         meas, body = self._measure(0)
         q_ref, f_ff = self.body.update(0.0, body)
         x_r = self.joints.references(q_ref)
-        self.joints.reset(x_r, f_ff, meas)
+        self.joints.reset(x_r, f_ff, meas, body.foot_force)
         self._held = (x_r, f_ff)
 
     # --- the loop ------------------------------------------------------------------
@@ -208,7 +210,7 @@ class QuadrupedRig(Rig):
         if k % self.body_every == 0:
             q_ref, f_ff = wb.update(t, body)
             self._held = (self.joints.references(q_ref), f_ff)
-        u = self.joints.update(*self._held, meas)
+        u = self.joints.update(*self._held, meas, body.foot_force)
         x, v, states = self._true
         u = np.clip(u, -self._u_max, self._u_max)
         self.coupling.rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
