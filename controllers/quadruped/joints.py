@@ -110,7 +110,7 @@ class QuadJoints:
     def update(self, x_r: np.ndarray, f_ff: np.ndarray,
                measurement: Sequence[HduMeasurement], foot_force=None,
                stance=None) -> list[float]:
-        """One sample of the twelve controllers: valve commands [V] (the feet unused)."""
+        """One sample of the twelve controllers: valve commands [V] (``foot_force``, ``stance`` unused)."""
         self.f_ff = f_ff
         out = []
         xs = self.x_r
