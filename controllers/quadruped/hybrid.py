@@ -10,17 +10,10 @@ cylinders stall in swing (|v| up to 1 m/s) and the trot falls. The hybrid
 gives each leg two sets of three HDU controllers (`QuadJoints` each):
 ``air`` in the position mode, ``ground`` in ``controller.mode``, and
 switches each leg on its **measured** vertical foot force ``f_z`` (the
-foot's force sensor), with hysteresis, leaving the ground only where the
-gait plans a swing::
+foot's force sensor), with hysteresis::
 
     air -> ground   when f_z > touchdown_force
-    ground -> air   when f_z < liftoff_force and the leg is not in planned stance
-
-(A stance foot unloaded by a push keeps its compliant law: with the swing
-switch on the force alone, the 600 N push of ``quad-stance`` switched the
-unloaded feet to stiff position control and back at each bounce, and the
-roll reached 0.38 rad against 0.10 rad without the hybrid, measured
-2026-12-17.)
+    ground -> air   when f_z < liftoff_force
 
 The incoming controllers of the leg are reset from the current reference
 and measurement at the switch, a force-school one with its force loop preset
@@ -95,23 +88,14 @@ class HybridJoints:
             self._start(side, i, float(x_r[i]), float(f_ff[i]), measurement[i])
 
     def update(self, x_r: np.ndarray, f_ff: np.ndarray, measurement: Sequence[HduMeasurement],
-               foot_force: np.ndarray, stance: Sequence[bool] | None = None) -> list[float]:
-        """One sample: switch each leg on its measured ``f_z`` (module doc).
-
-        Args:
-            x_r: Piston references (12,) [m].
-            f_ff: Feedforward cylinder loads (12,) [N].
-            measurement: The twelve HDUs' measurements.
-            foot_force: Measured ground force on each foot, world (4, 3) [N].
-            stance: The gait's planned stance per leg (4,); None: none planned.
-        """
+               foot_force: np.ndarray) -> list[float]:
+        """One sample: switch each leg on its measured ``f_z`` (``foot_force`` (4, 3) [N])."""
         self.f_ff = f_ff
         out = []
         for k in range(len(self.legs)):
             fz = float(foot_force[k][2])
             was = self.on_ground[k]
-            planned = stance is not None and bool(stance[k])
-            now = (fz >= self.liftoff_force or planned) if was else fz > self.touchdown_force
+            now = fz >= self.liftoff_force if was else fz > self.touchdown_force
             self.on_ground[k] = now
             side = self.ground if now else self.air
             for i in range(3 * k, 3 * k + 3):

@@ -108,9 +108,8 @@ class QuadJoints:
             c.reset(self._reference(i, float(x_r[i]), float(f_ff[i])), measurement[i])
 
     def update(self, x_r: np.ndarray, f_ff: np.ndarray,
-               measurement: Sequence[HduMeasurement], foot_force=None,
-               stance=None) -> list[float]:
-        """One sample of the twelve controllers: valve commands [V] (``foot_force``, ``stance`` unused)."""
+               measurement: Sequence[HduMeasurement], foot_force=None) -> list[float]:
+        """One sample of the twelve controllers: valve commands [V] (``foot_force`` unused)."""
         self.f_ff = f_ff
         out = []
         xs = self.x_r

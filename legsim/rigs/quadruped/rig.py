@@ -210,7 +210,7 @@ class QuadrupedRig(Rig):
         if k % self.body_every == 0:
             q_ref, f_ff = wb.update(t, body)
             self._held = (self.joints.references(q_ref), f_ff)
-        u = self.joints.update(*self._held, meas, body.foot_force, wb.stance)
+        u = self.joints.update(*self._held, meas, body.foot_force)
         x, v, states = self._true
         u = np.clip(u, -self._u_max, self._u_max)
         self.coupling.rows[:, 5] = u  # the held commands (ROW_FIELDS: u)
