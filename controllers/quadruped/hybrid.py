@@ -20,6 +20,15 @@ and measurement at the switch, a force-school one with its force loop preset
 to hold the measured force (`ForceTracking.preset_holding`), so the command
 does not jump by stale state (bumpless, as on the leg). On the ground the
 force school's compensation low-pass is off (``free_load``, as on the leg).
+
+The switch is on the force alone, also for a standing foot unloaded by a
+push: under the 600 N push of ``quad-stance`` the unloaded feet switch to
+position control and back, and the roll peaks at 0.38 rad (0.10 rad
+without the hybrid; no fall either way). Guarding the lift-off by the
+gait's planned stance keeps the pushed feet compliant (0.10 rad) but made
+the 20 s ``quad-trot`` fall at 11.6 s (ideal sensors) and 11.1 s (lab):
+a foot the force distribution unloads before its planned lift-off then
+starts its swing under the force school (measured 2026-12-17).
 """
 
 from __future__ import annotations
