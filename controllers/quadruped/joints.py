@@ -112,7 +112,7 @@ class QuadJoints:
         return x + self.compliance[i] * f
 
     def reset(self, x_r: np.ndarray, f_ff: np.ndarray,
-              measurement: Sequence[HduMeasurement]) -> None:
+              measurement: Sequence[HduMeasurement], foot_force=None) -> None:
         """Initialise every controller from its first reference and measurement."""
         for i, c in enumerate(self.hdus):
             c.reset(self._reference(i, float(x_r[i]), float(f_ff[i])), measurement[i])
@@ -120,8 +120,9 @@ class QuadJoints:
                          if not self.force_reference and supported(self.hdus) else None)
 
     def update(self, x_r: np.ndarray, f_ff: np.ndarray,
-               measurement: Sequence[HduMeasurement]) -> list[float] | np.ndarray:
-        """One sample of the twelve controllers: valve commands [V].
+               measurement: Sequence[HduMeasurement],
+               foot_force=None) -> list[float] | np.ndarray:
+        """One sample of the twelve controllers: valve commands [V] (``foot_force`` unused).
 
         ``measurement`` may be a `legsim`-side record with ``x``, ``v`` and
         ``F`` arrays (12,) besides indexing: the compiled path reads those.
