@@ -14,7 +14,7 @@ and pitch: z up, x along the heading):
    k_z (h_d - h) - d_z v_z``, ``F_xy = d_xy m (v_des - v)``, roll and pitch
    ``M = -k_att angle - d_att omega``, yaw ``-d_yaw omega_z``; distributed over
    the stance feet in contact (or over all stance feet while none touches)
-   by `controllers.quadruped.force_distribution.distribute`.
+   by `controllers.quadruped.force_distribution.distribute_into`.
 4. **Foot references**: stance, the touchdown point sliding back at the
    desired speed, at ground height ``-(h_d - r_foot)``; swing, the gait's
    trajectory to the Raibert target. Expressed in the trunk frame
@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controllers.quadruped import gait
-from controllers.quadruped.force_distribution import distribute
+from controllers.quadruped.force_distribution import distribute_into
 from legsim.kinematics import quadruped as qk
 from legsim.kinematics.quadruped import QuadLeg
 
@@ -169,6 +169,7 @@ class WholeBody:
         self._miss = np.zeros(4)
         self._shift = np.zeros(3)
         self._hip = [leg.hip.tolist() for leg in legs]
+        self._nominal = self.nominal.tolist()
         self._sign = [leg.sign.tolist() for leg in legs]
 
     def _estimate(self, m: BodyMeasurement, rrp, feet_h: list, w: list[float]) -> None:
@@ -241,26 +242,34 @@ class WholeBody:
             self._stand()
             return
         t_st = s.duty * s.period
-        vd = np.array([self.v_des, 0.0, 0.0])
+        vd, gz, duty, k = self.v_des, self.ground_z, s.duty, s.raibert_gain
+        vx, vy, _ = self.velocity.tolist()
+        p_ref, stance = self.p_ref.tolist(), self.stance.tolist()
+        p_td, p_lo, t_td = self._p_td, self._p_lo, self._t_td
+        # floats, the operations of gait.raibert_target and gait.swing_point in their order
         for i, ph in enumerate(gait.phases(t, s.period)):
-            st = gait.in_stance(ph, s.duty)
-            if st and not self.stance[i]:  # touchdown (planned)
-                self._p_td[i] = self.p_ref[i]
-                self._p_td[i, 2] = self.ground_z
-                self._t_td[i] = t
-            elif self.stance[i] and not st:  # lift-off
-                self._p_lo[i] = self.p_ref[i]
-            self.stance[i] = st
+            st = gait.in_stance(ph, duty)
+            if st and not stance[i]:  # touchdown (planned)
+                p_td[i] = p_ref[i]
+                p_td[i, 2] = gz
+                t_td[i] = t
+            elif stance[i] and not st:  # lift-off
+                p_lo[i] = p_ref[i]
+            stance[i] = st
             if st:
-                p = self._p_td[i].copy()
-                p[0] -= self.v_des * (t - self._t_td[i])
+                x, y, z = p_td[i].tolist()
+                p_ref[i] = (x - vd * (t - float(t_td[i])), y, z)
             else:
-                tgt = self.nominal[i].copy()
-                tgt[:2] = gait.raibert_target(self.nominal[i], self.velocity, vd, t_st,
-                                              s.raibert_gain)
-                p = gait.swing_point(self._p_lo[i], tgt, gait.swing_progress(ph, s.duty),
-                                     self.ground_z, s.swing_height)
-            self.p_ref[i] = p
+                n0, n1, _ = self._nominal[i]
+                tx = n0 + 0.5 * t_st * vx + k * (vx - vd)
+                ty = n1 + 0.5 * t_st * vy + k * (vy - 0.0)
+                u = gait.swing_progress(ph, duty)
+                b = u * u * (3.0 - 2.0 * u)
+                x0, y0, _ = p_lo[i].tolist()
+                p_ref[i] = (x0 + b * (tx - x0), y0 + b * (ty - y0),
+                            gz + s.swing_height * 64.0 * (u * (1.0 - u)) ** 3)
+        self.stance[:] = stance
+        self.p_ref[:] = p_ref
 
     def update(self, t: float, m: BodyMeasurement) -> tuple[np.ndarray, np.ndarray]:
         """One sample: joint references (4, 3) [rad] and feedforward cylinder loads (12,) [N].
@@ -298,8 +307,7 @@ class WholeBody:
             use = self.stance
         f = np.zeros((4, 3))
         used = use.tolist()
-        f[use] = distribute(self._wrench(w), np.array([feet_h[i] for i in range(4) if used[i]]),
-                            s.mu, s.f_min)
+        distribute_into(self._wrench(w), np.array(feet_h), use, s.mu, s.f_min, f)
         self.f_des = f
         return self._joint_targets(qs, jac, used, rrp, f.tolist())
 
