@@ -1,4 +1,8 @@
-"""The quadruped's foot forces in one compiled call (numba): see `sensing.FootForces`."""
+"""The quadruped's compiled kernels (numba).
+
+Foot forces (see `sensing.FootForces`), the load estimate's ``J^T f``, the
+recorded row and the row check.
+"""
 
 from __future__ import annotations
 
@@ -72,19 +76,48 @@ def fill_row(row, t, qpos, qvel, rpy, est, xpos, sites, foot_force, contact, sta
 
 
 @njit_cached
-def cylinder_loads(bias, dofs, jac, f, arm, out):  # pragma: no cover - compiled
+def rows_suspect(rows, p_lo, p_hi):  # pragma: no cover - compiled
+    """True if a coupling row has ``p_1`` or ``p_2`` outside ``[p_lo, p_hi]`` or column 7 set.
+
+    ``rows`` (n, >= 8) the coupling's rows (x_v, v_v, p_1, p_2, ...; column 7
+    the stiff-step count), ``p_lo`` and ``p_hi`` (n,) [Pa]. A NaN pressure is
+    not suspect here (the finite check catches it).
+    """
+    for i in range(rows.shape[0]):
+        lo, hi = p_lo[i], p_hi[i]
+        if rows[i, 2] < lo or rows[i, 3] < lo or rows[i, 2] > hi or rows[i, 3] > hi:
+            return True
+        if rows[i, 7] != 0.0:
+            return True
+    return False
+
+
+@njit_cached
+def cylinder_loads_cdof(bias, dofs, cdof, com, xpos, sites, f, arm,
+                        out):  # pragma: no cover - compiled
     """``out = (bias[dofs] - sum_feet J_k^T f_k) / arm`` over each leg's three dofs.
 
-    ``jac`` (4, 3, nv) the feet's Jacobians (read only where the foot's force is
-    not zero), ``f`` (4, 3) the foot forces, ``arm`` (12,) the moment arms.
+    ``f`` (4, 3) the foot forces, ``arm`` (12,) the moment arms. Each foot's
+    Jacobian column is built here as ``mj_jac`` builds it: the translational
+    column of dof ``j`` at a point ``p`` is ``cdof_j[3:] + cdof_j[:3] x (p -
+    com)``, with ``cdof`` (nv, 6) after ``mj_comPos``, ``com`` the subtree
+    centre of mass of the tree's root (3,), ``xpos`` the site positions
+    (nsite, 3) and ``sites`` (4,) the feet's. Only each leg's own three dofs
+    are read: the other legs' columns of a foot's Jacobian are zero.
     """
     for k in range(4):
         fx, fy, fz = f[k, 0], f[k, 1], f[k, 2]
         touch = fx != 0.0 or fy != 0.0 or fz != 0.0
+        s = sites[k]
+        ox, oy, oz = xpos[s, 0] - com[0], xpos[s, 1] - com[1], xpos[s, 2] - com[2]
         for c in range(3):
             j = 3 * k + c
             col = dofs[j]
             tau = bias[col]
             if touch:
-                tau -= fx * jac[k, 0, col] + fy * jac[k, 1, col] + fz * jac[k, 2, col]
+                a0, a1, a2 = cdof[col, 0], cdof[col, 1], cdof[col, 2]
+                jx = cdof[col, 3] + (a1 * oz - a2 * oy)
+                jy = cdof[col, 4] + (a2 * ox - a0 * oz)
+                jz = cdof[col, 5] + (a0 * oy - a1 * ox)
+                tau -= fx * jx + fy * jy + fz * jz
             out[j] = tau / arm[j]

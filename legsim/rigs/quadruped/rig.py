@@ -35,7 +35,7 @@ from controllers.quadruped.whole_body import BodyMeasurement, WholeBody
 from legsim.config.record import Config
 from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
-from legsim.rigs.quadruped.compiled import fill_row
+from legsim.rigs.quadruped.compiled import fill_row, rows_suspect
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.rigs.quadruped.model import scene_path
 from legsim.rigs.quadruped.sensing import FootForces, QuadSensing
@@ -101,8 +101,7 @@ class QuadrupedRig(Rig):
         self._reset_controllers()
         self.p_lo = [p.cavitation_pressure for p in self.params]
         self.p_hi = [4.0 * p.supply_pressure for p in self.params]
-        self._p_lo = np.array(self.p_lo)[:, None]
-        self._p_hi = np.array(self.p_hi)[:, None]
+        self._p_lo, self._p_hi = np.array(self.p_lo), np.array(self.p_hi)
         self._u_max = np.array([p.command_max for p in self.params])
         self._nan_ok = {QUAD_SIGNALS.index(f"{n}.x_D") for n, c in
                         zip(HDU_NAMES, self.joints.hdus, strict=True) if math.isnan(c.x_D)}
@@ -126,6 +125,11 @@ class QuadrupedRig(Rig):
         self._retracted = np.array([c.retracted_length for c in self.cyl])
         self._wrench = np.zeros(6)
         self.leg_lost = False
+        d = self.data  # MjData's arrays stay where they are: views of them stay valid
+        q, qd = d.qpos[7:19], d.qvel[6:18]
+        self._views = (d.sensordata[self.quat_adr:self.quat_adr + 4],
+                       d.sensordata[self.gyro_adr:self.gyro_adr + 3], q, qd,
+                       q.reshape(4, 3), qd.reshape(4, 3))
 
     # --- set-up -------------------------------------------------------------------
 
@@ -186,15 +190,12 @@ class QuadrupedRig(Rig):
         states = rows[:, :4].copy()  # x_v, v_v, p_1, p_2 of each HDU
         p1 = states[:, 2]
         p2 = states[:, 3]
-        # views: read within this sample, before the physics moves on
-        quat = d.sensordata[self.quat_adr:self.quat_adr + 4]
-        gyro = d.sensordata[self.gyro_adr:self.gyro_adr + 3]
-        q = d.qpos[7:19]
-        qd = d.qvel[6:18]
+        # views (made once, `_views`): read within this sample, before the physics moves on
+        quat, gyro, q, qd, q43, qd43 = self._views
         f = self._feet(d)
         meas = self.sensing.read(k, x, v, p1, p2, quat, gyro, q, qd, f)
         self._true = (x, v, states)
-        return meas, BodyMeasurement(quat, gyro, q.reshape(4, 3), qd.reshape(4, 3), f)
+        return meas, BodyMeasurement(quat, gyro, q43, qd43, f)
 
     def _events(self, t: float) -> float:
         d = self.data
@@ -235,9 +236,7 @@ class QuadrupedRig(Rig):
             skip = self._nan_ok  # x_D of a mode without a position loop (the force school)
             check_finite(t, tuple(n for i, n in enumerate(self.signal_names) if i not in skip),
                          tuple(v for i, v in enumerate(row) if i not in skip))
-        rows = self.coupling.rows
-        p = rows[:, 2:4]
-        if (p < self._p_lo).any() or (p > self._p_hi).any() or rows[:, 7].any():
+        if rows_suspect(self.coupling.rows, self._p_lo, self._p_hi):
             for i, h in enumerate(self.hdus):
                 s = h.state
                 if not self.p_lo[i] <= s.p_1 <= self.p_hi[i]:

@@ -10,7 +10,9 @@ own)::
 
 ``G_j`` the joint's gravity and velocity-bias torque (``mj_rne`` without
 acceleration, trunk at rest in translation), ``J_foot`` each foot's Jacobian
-column, ``r_j`` the moment arm (tendon Jacobian). The joint encoders, the IMU
+column, ``r_j`` the moment arm (tendon Jacobian). The foot Jacobians' columns are
+built from ``cdof`` as ``mj_jac`` builds them
+(`legsim.rigs.quadruped.compiled.cylinder_loads_cdof`). The joint encoders, the IMU
 and the foot force sensors are ideal here (the true joint angles and rates,
 orientation, rate and contact forces); each HDU's own sensors follow
 ``sensors.*`` as on the bench and the leg.
@@ -25,7 +27,7 @@ import numpy as np
 
 from controllers.base import HduMeasurement
 from legsim.config.record import Config
-from legsim.rigs.quadruped.compiled import cylinder_loads, pyramid_foot_forces
+from legsim.rigs.quadruped.compiled import cylinder_loads_cdof, pyramid_foot_forces
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
@@ -126,7 +128,11 @@ class LoadEstimator:
         self._bias = np.zeros(model.nv)
         self.data.qpos[2] = 1.0
         self._q, self._v = _slice(self.qadr), _slice(self.dofs)
-        self._jacs = np.zeros((len(self.sites), 3, model.nv))
+        self._sites = np.array(self.sites, dtype=np.intp)
+        roots = {int(model.body_rootid[model.site_bodyid[i]]) for i in self.sites}
+        if len(roots) != 1:
+            raise ValueError("LoadEstimator: the feet are not on one kinematic tree")
+        self._root = roots.pop()
 
     def loads(self, quat: np.ndarray, gyro: np.ndarray, q: np.ndarray, qd: np.ndarray,
               f: np.ndarray) -> np.ndarray:
@@ -143,21 +149,16 @@ class LoadEstimator:
         qpos, qvel = d.qpos, d.qvel
         qpos[3:7] = quat
         qpos[self._q] = q
-        qvel[:] = 0.0
-        qvel[3:6] = gyro
+        qvel[3:6] = gyro  # qvel[:3] stays 0 (trunk at rest in translation)
         qvel[self._v] = qd
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_comVel(m, d)
         mujoco.mj_tendon(m, d)
         mujoco.mj_rne(m, d, 0, self._bias)
-        jac = self._jacs
-        for k, site in enumerate(self.sites):
-            fk = f[k]
-            if fk[0] or fk[1] or fk[2]:
-                mujoco.mj_jacSite(m, d, jac[k], None, site)
         out = np.empty(12)
-        cylinder_loads(self._bias, self.dofs, jac, f, d.ten_J[self._arm_index], out)
+        cylinder_loads_cdof(self._bias, self.dofs, d.cdof, d.subtree_com[self._root], d.site_xpos,
+                            self._sites, f, d.ten_J[self._arm_index], out)
         return out
 
 
