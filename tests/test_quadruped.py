@@ -185,3 +185,18 @@ def test_supply_sags_while_the_twelve_hdus_draw_more_than_the_pump_and_recovers(
     net = period * (q_pump[1:] - q_draw[:-1])
     assert np.diff(v) == pytest.approx(net, abs=1e-12)
     assert v[-1] - v[0] == pytest.approx(net.sum(), abs=1e-11)  # of 2.3e-5 m^3 stored
+
+
+def test_distribution_over_a_diagonal_pair_is_the_least_norm_one():
+    from controllers.quadruped.force_distribution import distribute_into
+
+    # FL and HR of a trot: G G^T singular (no moment about the diagonal), regularised
+    feet = np.array([[0.4, 0.26, -0.46], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0],
+                     [-0.4, -0.26, -0.46]])
+    use = np.array([True, False, False, True])
+    w = np.array([20.0, -10.0, MASS * G, 3.0, -5.0, 1.0])
+    f = np.full((4, 3), np.nan)
+    distribute_into(w, feet, use, 1.0, 0.0, f)
+    ref = (np.linalg.pinv(grasp_matrix(feet[use])) @ w).reshape(2, 3)
+    np.testing.assert_allclose(f[use], ref, rtol=1e-6, atol=1e-6)
+    assert not f[~use].any()

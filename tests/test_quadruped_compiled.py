@@ -46,3 +46,28 @@ def test_foot_forces_from_efc_force_are_mj_contact_force():
     got = FootForces(rig.model, rig.foot_geoms)(rig.data)
     assert np.abs(ref[:, :2]).max() > 1.0
     np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-9)
+
+
+def test_load_estimate_jacobians_from_cdof_are_mj_jac_site():
+    import mujoco
+
+    from legsim.rigs.quadruped.model import scene_path
+    from legsim.rigs.quadruped.sensing import LoadEstimator
+    from legsim.sim.model import model_of
+
+    m = model_of(scene_path())
+    est = LoadEstimator(m)
+    rng = np.random.default_rng(3)
+    quat = rng.normal(size=4)
+    quat /= np.linalg.norm(quat)
+    q, qd, gyro = 0.4 * rng.normal(size=12), rng.normal(size=12), rng.normal(size=3)
+    f = 300.0 * rng.normal(size=(4, 3))
+    f[2] = 0.0  # a foot in the air
+    got = est.loads(quat, gyro, q, qd, f)
+    d = est.data
+    tau = est._bias[est.dofs].copy()
+    for k, site in enumerate(est.sites):
+        jac = np.zeros((3, m.nv))
+        mujoco.mj_jacSite(m, d, jac, None, site)
+        tau -= (jac.T @ f[k])[est.dofs]
+    np.testing.assert_allclose(got, tau / d.ten_J[est._arm_index], rtol=1e-12, atol=1e-9)
