@@ -198,3 +198,18 @@ def test_leg_loss_under_impedance_stands_on_three_feet():
     assert s["FL.foot.fz"][-1] == 0.0  # its ground is gone
     three = sum(s[f"{leg}.foot.fz"][-1] for leg in ("FR", "HL", "HR"))
     assert three == pytest.approx(MASS * G, rel=0.05)  # the other three carry the weight
+
+
+def test_distribution_over_a_diagonal_pair_is_the_least_norm_one():
+    from controllers.quadruped.force_distribution import distribute_into
+
+    # FL and HR of a trot: G G^T singular (no moment about the diagonal), regularised
+    feet = np.array([[0.4, 0.26, -0.46], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0],
+                     [-0.4, -0.26, -0.46]])
+    use = np.array([True, False, False, True])
+    w = np.array([20.0, -10.0, MASS * G, 3.0, -5.0, 1.0])
+    f = np.full((4, 3), np.nan)
+    distribute_into(w, feet, use, 1.0, 0.0, f)
+    ref = (np.linalg.pinv(grasp_matrix(feet[use])) @ w).reshape(2, 3)
+    np.testing.assert_allclose(f[use], ref, rtol=1e-6, atol=1e-6)
+    assert not f[~use].any()
