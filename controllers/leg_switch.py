@@ -24,6 +24,7 @@ import math
 from collections.abc import Sequence
 
 from controllers.base import Controller, HduMeasurement
+from controllers.contact import check_thresholds, foot_down
 from controllers.leg import LegController
 
 
@@ -43,9 +44,7 @@ class SwitchingLegController(Controller):
 
     def __init__(self, air: LegController, ground: LegController, touchdown_force: float,
                  liftoff_force: float):
-        if not liftoff_force < touchdown_force:
-            raise ValueError(f"lift-off force {liftoff_force} N must be below the touchdown "
-                             f"force {touchdown_force} N")
+        check_thresholds(touchdown_force, liftoff_force)
         self.air, self.ground = air, ground
         self.touchdown_force, self.liftoff_force = touchdown_force, liftoff_force
         self.on_ground = False
@@ -92,12 +91,10 @@ class SwitchingLegController(Controller):
     def update(self, reference: Sequence[float], measurement: Sequence[HduMeasurement],
                foot_force_z: float = 0.0) -> tuple[float, float]:
         """One sample: switch on the measured foot force ``foot_force_z`` [N], then control."""
-        if self.on_ground and foot_force_z < self.liftoff_force:
-            self.on_ground = False
-        elif not self.on_ground and foot_force_z > self.touchdown_force:
-            self.on_ground = True
-        else:
+        down = foot_down(self.on_ground, foot_force_z, self.touchdown_force, self.liftoff_force)
+        if down == self.on_ground:
             return self.active.update(reference, measurement, foot_force_z)
+        self.on_ground = down
         self.switches += 1
         self.active.reset(reference, measurement)
         return self.active.update(reference, measurement, foot_force_z)

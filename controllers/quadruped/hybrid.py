@@ -38,6 +38,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from controllers.base import Controller, HduMeasurement
+from controllers.contact import check_thresholds, foot_down
 from controllers.quadruped.joints import QuadJoints
 
 
@@ -58,9 +59,7 @@ class HybridJoints:
 
     def __init__(self, air: QuadJoints, ground: QuadJoints, touchdown_force: float,
                  liftoff_force: float):
-        if not liftoff_force < touchdown_force:
-            raise ValueError(f"lift-off force {liftoff_force} N must be below the touchdown "
-                             f"force {touchdown_force} N")
+        check_thresholds(touchdown_force, liftoff_force)
         self.air, self.ground = air, ground
         self.touchdown_force, self.liftoff_force = touchdown_force, liftoff_force
         self.legs, self.mode = ground.legs, ground.mode
@@ -109,7 +108,7 @@ class HybridJoints:
         for k in range(len(self.legs)):
             fz = float(foot_force[k][2])
             was = self.on_ground[k]
-            now = fz >= self.liftoff_force if was else fz > self.touchdown_force
+            now = foot_down(was, fz, self.touchdown_force, self.liftoff_force)
             self.on_ground[k] = now
             side = self.ground if now else self.air
             for i in range(3 * k, 3 * k + 3):
