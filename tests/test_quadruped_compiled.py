@@ -8,7 +8,7 @@ import numpy as np
 
 from controllers.base import HduMeasurement
 from legsim.rigs.quadruped.rig import QuadrupedRig
-from legsim.rigs.quadruped.sensing import FootForces, QuadMeasured, foot_forces
+from legsim.rigs.quadruped.sensing import FootForceSensors, QuadMeasured, foot_forces
 from legsim.scenario.files import load_scenario
 from legsim.scenario.resolve import with_overrides
 
@@ -35,17 +35,20 @@ def test_compiled_impedance_is_the_controller_objects_bit_for_bit():
         assert np.array_equal(fast.x_r, slow.x_r)
 
 
-def test_foot_forces_from_efc_force_are_mj_contact_force():
+def test_foot_force_sensors_read_after_step1_the_last_steps_mj_contact_force():
+    """The contact sensors keep the last mj_step2's forces through mj_step1 (a sample's read)."""
     rig = QuadrupedRig(with_overrides(load_scenario("quad-stance"), {"sim.duration": 0.01}))
     rig.coupling.step1()
     rig.data.xfrc_applied[rig.trunk, :2] = (300.0, -200.0)  # tangential foot forces too
-    rig.coupling.substeps(20, 2e-4)
-    rig.coupling.step1()
-    assert rig.data.ncon >= 4
-    ref = foot_forces(rig.model, rig.data, rig.foot_geoms, np.zeros((4, 3)), np.zeros(6))
-    got = FootForces(rig.model, rig.foot_geoms)(rig.data)
-    assert np.abs(ref[:, :2]).max() > 1.0
-    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-9)
+    sensors = FootForceSensors(rig.model)
+    for _ in range(3):
+        rig.coupling.substeps(20, 2e-4)
+        assert rig.data.ncon >= 4
+        ref = foot_forces(rig.model, rig.data, rig.foot_geoms, np.zeros((4, 3)), np.zeros(6))
+        rig.coupling.step1()
+        got = sensors(rig.data)
+        assert np.abs(ref[:, :2]).max() > 1.0
+        np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-9)
 
 
 def test_load_estimate_jacobians_from_cdof_are_mj_jac_site():

@@ -35,6 +35,9 @@ from legsim.hydraulics.jitcache import njit_cached
 
 (_W, _VF, _P_PREV, _HAS_PREV, _RATE, _XD, _PHAT, _NS) = range(8)
 
+XD_COLUMN = _XD
+"""Column of ``x_D`` [m] in `CompiledImpedance.s`."""
+
 
 def supported(hdus: Sequence[Controller]) -> bool:
     """Whether every controller is a composition `CompiledImpedance` reproduces."""
@@ -83,7 +86,7 @@ def _state(c: CompliantController) -> list[float]:
 
 
 @njit_cached
-def _update(k, s, x_r, x, v, f, u):  # pragma: no cover - compiled
+def impedance_sample(k, s, x_r, x, v, f, u):  # pragma: no cover - compiled
     """One sample of every HDU: constants ``k``, state ``s`` (updated), commands into ``u``."""
     for i in range(x_r.shape[0]):
         c = k[i]
@@ -152,5 +155,5 @@ class CompiledImpedance:
 
     def update(self, x_r: np.ndarray, x: np.ndarray, v: np.ndarray, f: np.ndarray) -> np.ndarray:
         """Valve commands (12,) [V] of references ``x_r`` and measured ``x``, ``v``, ``F``."""
-        _update(self.k, self.s, x_r, x, v, f, self.u)
+        impedance_sample(self.k, self.s, x_r, x, v, f, self.u)
         return self.u

@@ -47,6 +47,43 @@ def _call_model_data(typingctx, fn, m, d):
     return sig, codegen
 
 
+@intrinsic
+def _call_rne(typingctx, fn, m, d, flg_acc, result):
+    """Call ``void mj_rne(const mjModel*, mjData*, int flg_acc, mjtNum* result)`` at ``fn``."""
+    sig = types.void(types.intp, types.intp, types.intp, types.intp, types.intp)
+
+    def codegen(context, builder, signature, args):
+        ptr = ir.IntType(8).as_pointer()
+        fnty = ir.FunctionType(ir.VoidType(), [ptr, ptr, ir.IntType(32), ptr])
+        f = builder.inttoptr(args[0], fnty.as_pointer())
+        flg = builder.trunc(args[3], ir.IntType(32))
+        builder.call(f, [builder.inttoptr(args[1], ptr), builder.inttoptr(args[2], ptr), flg,
+                         builder.inttoptr(args[4], ptr)])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+@jitcache.njit_cached
+def velocity_bias(fns, m, d, result):
+    """Joint-space gravity and velocity-bias forces at ``d.qpos``, ``d.qvel`` into ``result``.
+
+    ``mj_kinematics``, ``mj_comPos``, ``mj_comVel``, ``mj_tendon``, then
+    ``mj_rne`` without acceleration: ``result = C(q, q') q' + g(q)`` [N or N m
+    per dof]; ``d.cdof``, ``d.subtree_com``, ``d.site_xpos`` and ``d.ten_J`` are
+    then those of the posture.
+
+    Args:
+        fns: `BIAS_ADDRESSES`.
+        m: Address of the ``mjModel``.
+        d: Address of the ``mjData``.
+        result: Address of a float64 array of ``nv`` entries.
+    """
+    for i in range(4):
+        _call_model_data(fns[i], m, d)
+    _call_rne(fns[4], m, d, 0, result)
+
+
 @jitcache.njit_cached
 def substeps(n, dt, fn_step1, fn_step2, m, d, state, const, tendon, actuator, retracted,
              ten_length, ten_velocity, ctrl):
@@ -125,7 +162,7 @@ def _library() -> ctypes.CDLL | None:
     return None
 
 
-def _addresses() -> tuple[int, ...] | None:
+def _addresses(names: tuple[str, ...]) -> tuple[int, ...] | None:
     lib = _library()
     if lib is None or not hasattr(mujoco.MjData, "_address"):
         return None
@@ -133,20 +170,25 @@ def _addresses() -> tuple[int, ...] | None:
         lib.mj_versionString.restype = ctypes.c_char_p
         if lib.mj_versionString().decode() != mujoco.mj_versionString():
             return None
-        return tuple(ctypes.cast(getattr(lib, f), ctypes.c_void_p).value
-                     for f in ("mj_step1", "mj_step2", "mj_kinematics"))
+        return tuple(ctypes.cast(getattr(lib, f), ctypes.c_void_p).value for f in names)
     except AttributeError:
         return None
 
 
-STEP_ADDRESSES = _addresses() if os.environ.get("LEGSIM_JIT", "1") != "0" else None
+_ON = os.environ.get("LEGSIM_JIT", "1") != "0"
+
+STEP_ADDRESSES = _addresses(("mj_step1", "mj_step2", "mj_kinematics")) if _ON else None
 """``(mj_step1, mj_step2, mj_kinematics)`` C addresses, or None when the compiled
 path is off."""
+
+BIAS_ADDRESSES = (_addresses(("mj_kinematics", "mj_comPos", "mj_comVel", "mj_tendon",
+                              "mj_rne")) if _ON else None)
+"""The C addresses `velocity_bias` calls, or None when the compiled path is off."""
 
 available = STEP_ADDRESSES is not None
 """Whether `Coupling` uses the compiled substeps."""
 
-jitcache.guard(substeps, replay_kinematics)
+jitcache.guard(substeps, replay_kinematics, velocity_bias)
 
 
 def kinematics_along(model: mujoco.MjModel, qpos: np.ndarray, bodies: np.ndarray,

@@ -75,11 +75,15 @@ class Rig(ABC):
     signal_names: tuple[str, ...]
 
     @abstractmethod
-    def sample(self, k: int, t: float) -> tuple[float, ...]:
-        """Read sensors, run the controllers, hold their commands; return the row."""
+    def sample(self, k: int, t: float) -> tuple[float, ...] | np.ndarray:
+        """Read sensors, run the controllers, hold their commands; return the row.
+
+        The row is a tuple, or a 1-D array the rig may reuse: the loop copies it
+        before the next sample.
+        """
 
     @abstractmethod
-    def check(self, t: float, row: tuple[float, ...]) -> None:
+    def check(self, t: float, row: tuple[float, ...] | np.ndarray) -> None:
         """Raise `SimulationDiverged` if the row is not physical."""
 
     @abstractmethod
@@ -116,6 +120,7 @@ def simulate(
     n_sub = round(period / timestep)
     n_ctrl = round(duration * control_rate) + 1
     names = signal_names(rig)
+    n_rig = len(rig.signal_names)
     supply = rig.coupling.supply
     buf = np.full((n_ctrl, len(names)), np.nan)
     coupling = rig.coupling
@@ -131,7 +136,9 @@ def simulate(
             t = k * period
             step1()
             row = rig.sample(k, t)
-            buf[k] = row if supply is None else row + supply.row()
+            buf[k, :n_rig] = row
+            if supply is not None:
+                buf[k, n_rig:] = supply.row()
             rig.check(t, row)
             if k == n_ctrl - 1:
                 k += 1

@@ -37,9 +37,10 @@ from legsim.hydraulics.plant import HduActuator, equilibrium_state
 from legsim.rigs.quadruped.analysis import QuadAnalysis, whole_body_settings
 from legsim.rigs.quadruped.compiled import fill_row, rows_suspect
 from legsim.rigs.quadruped.control import hybrid_joints
+from legsim.rigs.quadruped.fast import FastSample
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.rigs.quadruped.model import scene_path
-from legsim.rigs.quadruped.sensing import FootForces, QuadSensing
+from legsim.rigs.quadruped.sensing import FootForceSensors, QuadSensing
 from legsim.rigs.quadruped.signals import (
     FEET_COLUMN,
     HDU_COLUMN,
@@ -108,6 +109,9 @@ class QuadrupedRig(Rig):
         self._nan_ok = {QUAD_SIGNALS.index(f"{n}.x_D") for n, c in
                         zip(HDU_NAMES, self.joints.hdus, strict=True) if math.isnan(c.x_D)}
         self._checks = 0
+        self._flag: int | None = None
+        self._fast = FastSample(self) if FastSample.applies(self) else None
+        """The compiled sample, where it applies (`legsim.rigs.quadruped.fast`)."""
 
     def _bind(self, m: mujoco.MjModel) -> None:
         obj = mujoco.mjtObj
@@ -120,7 +124,7 @@ class QuadrupedRig(Rig):
                           for n in LEG_NAMES]
         self.quat_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_quat")])
         self.gyro_adr = int(m.sensor_adr[element_id(m, obj.mjOBJ_SENSOR, "imu_gyro")])
-        self._feet = FootForces(m, self.foot_geoms)
+        self._feet = FootForceSensors(m)
         self._row = np.zeros(len(QUAD_SIGNALS))
         self._sites = np.array(self.foot_sites, dtype=np.intp)
         self._tendons = np.array([c.tendon for c in self.cyl], dtype=np.intp)
@@ -211,15 +215,31 @@ class QuadrupedRig(Rig):
             self.leg_lost = True
         return fy
 
-    def sample(self, k: int, t: float) -> tuple[float, ...]:
-        """See `Rig.sample`."""
-        d = self.data
+    def _update_body(self, t: float, body: BodyMeasurement) -> None:
+        """The whole-body layer's sample: hold its piston references and loads."""
+        q_ref, f_ff = self.body.update(t, body)
+        self._held = (self.joints.references(q_ref), f_ff)
+        self.joints.f_ff = f_ff
+
+    def sample(self, k: int, t: float) -> np.ndarray:
+        """See `Rig.sample`: the row, an array the loop copies before the next sample.
+
+        In one compiled call where `legsim.rigs.quadruped.fast.FastSample` applies.
+        """
         fy = self._events(t)
+        fast = self._fast
+        if fast is not None:
+            if k % self.body_every == 0:
+                quat, gyro, _, _, q43, qd43 = self._views
+                self._update_body(t, BodyMeasurement(quat, gyro, q43, qd43,
+                                                     self._feet(self.data)))
+            self._flag = fast(t, fy)
+            return self._row
+        d = self.data
         meas, body = self._measure(k)
         wb = self.body
         if k % self.body_every == 0:
-            q_ref, f_ff = wb.update(t, body)
-            self._held = (self.joints.references(q_ref), f_ff)
+            self._update_body(t, body)
         u = self.joints.update(*self._held, meas, body.foot_force)
         x, v, states = self._true
         u = np.minimum(np.maximum(u, -self._u_max), self._u_max)  # np.clip, without its overhead
@@ -229,15 +249,27 @@ class QuadrupedRig(Rig):
         fill_row(row, t, d.qpos, d.qvel, wb.rpy, (wb.height, wb.velocity[0], wb.v_des, fy),
                  d.site_xpos, self._sites, body.foot_force, wb.contact, wb.stance, x, v,
                  self.joints.x_r, self.joints.x_D, meas.F, states, u, FEET_COLUMN, HDU_COLUMN)
-        return tuple(row.tolist())
+        self._flag = None
+        return row
 
-    def check(self, t: float, row: tuple[float, ...]) -> None:
+    def check(self, t: float, row: np.ndarray) -> None:
         """See `Rig.check`: finite signals, pressures within bounds, no MuJoCo warning."""
-        total = sum(row)
+        if self._flag != 0:  # the compiled sample found all well (0), or did not look (None)
+            self._check_row(t, row)
+        self._checks += 1
+        if self._checks % 8 == 0:
+            warn = self.data.warning
+            for w in _BAD_STATE_WARNINGS:
+                n = warn[w].number
+                if n:
+                    raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))
+
+    def _check_row(self, t: float, row: np.ndarray) -> None:
+        total = float(row.sum())
         if total != total or total in (math.inf, -math.inf):
             skip = self._nan_ok  # x_D of a mode without a position loop (the force school)
             check_finite(t, tuple(n for i, n in enumerate(self.signal_names) if i not in skip),
-                         tuple(v for i, v in enumerate(row) if i not in skip))
+                         tuple(v for i, v in enumerate(row.tolist()) if i not in skip))
         if rows_suspect(self.coupling.rows, self._p_lo, self._p_hi):
             for i, h in enumerate(self.hdus):
                 s = h.state
@@ -248,13 +280,6 @@ class QuadrupedRig(Rig):
                 if h.stiff_steps:
                     raise SimulationDiverged(t, f"{h.name}.{h.stiffest_mode} lambda dt",
                                              h.stiffest_lambda_dt, h.stiffness_hint())
-        self._checks += 1
-        if self._checks % 8 == 0:
-            warn = self.data.warning
-            for w in _BAD_STATE_WARNINGS:
-                n = warn[w].number
-                if n:
-                    raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))
 
     def analysis(self) -> QuadAnalysis:
         """See `Rig.analysis`."""

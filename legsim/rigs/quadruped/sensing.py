@@ -27,42 +27,28 @@ import numpy as np
 
 from controllers.base import HduMeasurement
 from legsim.config.record import Config
-from legsim.rigs.quadruped.compiled import cylinder_loads_cdof, pyramid_foot_forces
+from legsim.rigs.quadruped.compiled import cylinder_loads_cdof
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
+from legsim.sim.compiled import BIAS_ADDRESSES, velocity_bias
 from legsim.sim.model import element_id
-
-
-def solve_constraint_forces(model: mujoco.MjModel, data: mujoco.MjData) -> None:
-    """``efc_force`` for the current contacts and the held controls (after ``mj_step1``)."""
-    mujoco.mj_fwdActuation(model, data)
-    mujoco.mj_fwdAcceleration(model, data)
-    mujoco.mj_fwdConstraint(model, data)
 
 
 def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int, int],
                 out: np.ndarray, wrench: np.ndarray) -> np.ndarray:
-    """Ground force on each foot, world frame, into ``out`` (4, 3) [N].
+    """Ground force on each foot from `mj_contactForce`, world frame, into ``out`` (4, 3) [N].
 
-    Sum of `mj_contactForce` over each foot's contacts, rotated from the
-    contact frame (rows: normal, tangent 1, tangent 2) to the world. With a
-    pyramidal cone and condim 3 (the quadruped's), `FootForces` does the same
-    from ``efc_force`` at once.
-
-    Read after ``mj_step1``: the contacts are the current ones, but
-    ``efc_force`` is still the previous ``mj_step2``'s, laid out for the
-    previous contact set (or unset arena memory). When a contact comes or
-    goes the rows no longer match and ``mj_contactForce`` returns another
-    contact's force or NaN; so the constraint forces are solved here at the
-    current state and the held actuator forces (`solve_constraint_forces`;
-    ``mj_step2`` repeats them with the new forces, the state is not advanced).
+    Sum over each foot's contacts, rotated from the contact frame (rows:
+    normal, tangent 1, tangent 2) to the world: the reference `FootForceSensors`
+    is tested against. Valid right after ``mj_step2`` or ``mj_forward``, while
+    ``efc_force`` is laid out for the contacts in ``data.contact``;
+    ``mj_step1`` finds the next step's contacts and reallocates it.
     """
     out[:] = 0.0
     n = data.ncon
     if not n:
         return out
-    solve_constraint_forces(model, data)
     con = data.contact
     geoms = con.geom.tolist()
     frames = con.frame
@@ -80,45 +66,33 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, foot_geoms: dict[int
     return out
 
 
-class FootForces:
-    """`foot_forces` in one compiled call for a pyramidal cone of condim 3.
+class FootForceSensors:
+    """The four feet's force sensors: MuJoCo ``contact`` sensors, ``reduce="netforce"``.
 
-    The kernel is `legsim.rigs.quadruped.compiled.pyramid_foot_forces`.
-
-    MuJoCo's pyramid decoding (what `mj_contactForce` does there): with the
-    four edge forces ``e_0..e_3`` of a contact (``efc_force``), the normal
-    force is ``e_0 + e_1 + e_2 + e_3``, the tangential ones ``(e_0 - e_1) mu_1``
-    and ``(e_2 - e_3) mu_2``. Any other cone or condim takes `foot_forces`.
+    Each foot's sensor (``{leg}_foot_force`` in the robot file) sums the forces
+    of the foot's contacts in the world frame, in ``mj_step2`` (with the
+    constraint forces, like ``touch``); ``mj_step1`` leaves it alone, so a sample
+    taken after ``mj_step1`` reads the force of the last physics step, as a
+    load cell sampled at the control rate would. MuJoCo gives the force the
+    foot exerts on the ground; the ground force on the foot is its negative.
 
     Args:
-        model: The model (its cone is read once).
-        foot_geoms: Foot geom id -> leg index.
+        model: The robot's model.
     """
 
-    def __init__(self, model: mujoco.MjModel, foot_geoms: dict[int, int]):
-        self.model = model
-        self.foot_geoms = foot_geoms
-        self._leg_of = np.full(model.ngeom, -1, dtype=np.intp)
-        for g, k in foot_geoms.items():
-            self._leg_of[g] = k
-        self._pyramid = int(model.opt.cone) == int(mujoco.mjtCone.mjCONE_PYRAMIDAL)
-        self.out = np.zeros((4, 3))
-        self._wrench = np.zeros(6)
+    def __init__(self, model: mujoco.MjModel):
+        sensor = mujoco.mjtObj.mjOBJ_SENSOR
+        adr = [int(model.sensor_adr[element_id(model, sensor, f"{n}_foot_force")])
+               for n in LEG_NAMES]
+        self.index = np.array([a + c for a in adr for c in range(3)], dtype=np.intp)
+        """Each foot's (x, y, z) in ``sensordata``, shape (12,)."""
+        self.out = np.zeros((len(LEG_NAMES), 3))
+        self._flat = self.out.reshape(-1)
 
     def __call__(self, data: mujoco.MjData) -> np.ndarray:
-        """The (4, 3) foot forces [N], world frame (the same array each call)."""
-        out = self.out
-        n = data.ncon
-        if not n:
-            out[:] = 0.0
-            return out
-        con = data.contact
-        solve_constraint_forces(self.model, data)  # see `foot_forces`: the current contacts
-        if self._pyramid and pyramid_foot_forces(n, con.geom, con.efc_address, con.dim,
-                                                 con.frame, con.friction, data.efc_force,
-                                                 self._leg_of, out):
-            return out
-        return foot_forces(self.model, data, self.foot_geoms, out, self._wrench)
+        """The ground force on each foot, world (4, 3) [N] (the same array each call)."""
+        np.negative(data.sensordata[self.index], out=self._flat)
+        return self.out
 
 
 class LoadEstimator:
@@ -143,6 +117,8 @@ class LoadEstimator:
                                         if int(model.ten_J_colind[a + i]) == dof))
         self._arm_index = np.array(self._arm_index)
         self._bias = np.zeros(model.nv)
+        self._fns = BIAS_ADDRESSES
+        self._addresses = (model._address, self.data._address, self._bias.ctypes.data)
         self.data.qpos[2] = 1.0
         self._q, self._v = _slice(self.qadr), _slice(self.dofs)
         self._sites = np.array(self.sites, dtype=np.intp)
@@ -168,11 +144,14 @@ class LoadEstimator:
         qpos[self._q] = q
         qvel[3:6] = gyro  # qvel[:3] stays 0 (trunk at rest in translation)
         qvel[self._v] = qd
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_comVel(m, d)
-        mujoco.mj_tendon(m, d)
-        mujoco.mj_rne(m, d, 0, self._bias)
+        if self._fns is not None:  # the same five calls, from compiled code
+            velocity_bias(self._fns, *self._addresses)
+        else:
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            mujoco.mj_comVel(m, d)
+            mujoco.mj_tendon(m, d)
+            mujoco.mj_rne(m, d, 0, self._bias)
         out = np.empty(12)
         cylinder_loads_cdof(self._bias, self.dofs, d.cdof, d.subtree_com[self._root], d.site_xpos,
                             self._sites, f, d.ten_J[self._arm_index], out)
