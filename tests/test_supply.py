@@ -276,3 +276,18 @@ def test_a_shared_supply_gets_a_supply_tab_in_the_recording():
             if tabs:
                 signals = {s.signal for g in layout.plot_tabs[0][1] for s in g.series}
                 assert {"supply.p_s", "supply.Q_pump", "supply.Q_draw", "supply.power"} <= signals
+
+
+@pytest.mark.parametrize(("p", "q_draw", "dt"), [
+    (20.5e6, 0.5 * Q, 1e-3),    # in the band
+    (19e6, 2.0 * Q, 1e-3),      # pump saturated, accumulator discharging
+    (14.5e6, 3.0 * Q, 1e-3),    # near the precharge
+    (21.5e6, -0.1 * Q, 1e-3),   # above the set point, oil pushed back
+    (1e6, 50.0 * Q, 0.5),       # a draw that empties the node to tank pressure
+])
+def test_the_compiled_supply_step_is_the_python_one_to_the_last_bit(p, q_draw, dt):
+    from legsim.hydraulics import compiled
+    from legsim.hydraulics.supply import step_constants, step_pressure
+
+    k = step_constants(SupplyParams())
+    assert compiled.step_pressure(p, dt, q_draw, *k) == step_pressure(p, dt, q_draw, *k)

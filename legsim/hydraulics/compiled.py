@@ -36,6 +36,7 @@ from numba import njit
 
 from legsim.hydraulics import equations as hydraulics
 from legsim.hydraulics import friction, jitcache, plant, stiffness
+from legsim.hydraulics import supply as supply_model
 from legsim.hydraulics.plant import PlantConstants
 
 STATE_FIELDS = plant.ROW_FIELDS
@@ -89,6 +90,11 @@ advance_state = _plant_globals["advance_state"]
 step = _plant_globals["step"]
 record_step = _plant_globals["record_step"]
 piston_force = _plant_globals["piston_force"]
+
+_supply_globals = dict(vars(supply_model))
+for _name in ("pump_flow", "_volume", "step_pressure"):
+    _supply_globals[_name] = _jit(_clone(getattr(supply_model, _name), _supply_globals))
+_step_pressure = _supply_globals["step_pressure"]
 
 _unpack = "".join(f"r[{i}], " for i in range(N_CONSTANTS))
 _ns: dict = {"ConstantsTuple": ConstantsTuple}
@@ -161,4 +167,10 @@ def hold_supply_pressure(const, rows, p_s):
         const[rows[j], _PS] = p_s
 
 
-jitcache.guard(advance_one, supply_draws, hold_supply_pressure)
+@jitcache.njit_cached
+def step_pressure(p, dt, q_draw, p_set, q_max, band, p_0, pre, v0, n, c_line):
+    """`legsim.hydraulics.supply.step_pressure`, compiled from its source (the same result)."""
+    return _step_pressure(p, dt, q_draw, p_set, q_max, band, p_0, pre, v0, n, c_line)
+
+
+jitcache.guard(step_pressure, advance_one, supply_draws, hold_supply_pressure)

@@ -23,7 +23,7 @@ import warnings
 from pathlib import Path
 
 SOURCES = ("legsim.hydraulics.equations", "legsim.hydraulics.friction",
-           "legsim.hydraulics.stiffness", "legsim.hydraulics.plant",
+           "legsim.hydraulics.stiffness", "legsim.hydraulics.plant", "legsim.hydraulics.supply",
            "legsim.hydraulics.compiled", "legsim.sim.compiled")
 """The modules whose source goes into the compiled code (by import name, so the
 stamp follows a module wherever it moves; `tests/test_plant_jit.py` checks that

@@ -212,7 +212,7 @@ def supply_step(s: SupplyState, dt: float, q_draw: float, sp: SupplyParams) -> S
     ``g(p') = V(p') - V(p) - dt (Q_pump(p') - Q_draw) = 0``, ``g`` increasing in
     ``p'``; Newton from ``p`` inside a bracket that bisection keeps. The node pressure
     does not fall below ``p_0``: a draw the supply cannot give there is cut (``q_draw``
-    of the result is then what was given).
+    of the result is then what was given). The arithmetic is `step_pressure`'s.
 
     Args:
         s: State at the start.
@@ -220,25 +220,39 @@ def supply_step(s: SupplyState, dt: float, q_draw: float, sp: SupplyParams) -> S
         q_draw: Total flow the HDUs draw [m^3/s] (negative: oil pushed back).
         sp: Parameters.
     """
-    p_set, q_max, band, p_0 = (sp.set_point, sp.pump_flow_limit, sp.regulation_band,
-                               sp.return_pressure)
-    pre, v0, n, c_line = sp.precharge, sp.gas_volume, sp.polytropic_exponent, sp.line_capacitance
+    return SupplyState(*step_pressure(s.p, dt, q_draw, *step_constants(sp)))
+
+
+def step_constants(sp: SupplyParams) -> tuple[float, ...]:
+    """The parameters `step_pressure` takes after ``(p, dt, q_draw)``, in its order."""
+    return (sp.set_point, sp.pump_flow_limit, sp.regulation_band, sp.return_pressure,
+            sp.precharge, sp.gas_volume, sp.polytropic_exponent, sp.line_capacitance)
+
+
+def _volume(p: float, p_0: float, pre: float, v0: float, inv_n: float, c_line: float) -> float:
+    """`stored_volume` with the parameters as floats (``inv_n = 1 / n``) [m^3]."""
+    v = c_line * (p - p_0)
+    return v + v0 - v0 * (pre / p) ** inv_n if p > pre else v
+
+
+def step_pressure(p_start: float, dt: float, q_draw: float, p_set: float, q_max: float,
+                  band: float, p_0: float, pre: float, v0: float, n: float,
+                  c_line: float) -> tuple[float, float, float, float]:
+    """`supply_step` on floats: ``(p, q_pump, q_acc, q_draw)`` after ``dt`` [Pa, m^3/s].
+
+    Plain float arithmetic, so that `legsim.hydraulics.compiled` compiles this very
+    source; the parameters are `step_constants`' (set point [Pa], pump flow limit
+    [m^3/s], regulation band [Pa], return pressure [Pa], precharge [Pa], gas volume
+    [m^3], polytropic exponent [-], line capacitance [m^3/Pa]).
+    """
     inv_n = 1.0 / n
     k_band = dt * q_max / band
-
-    def volume(p: float) -> float:  # stored_volume, inlined for speed
-        v = c_line * (p - p_0)
-        return v + v0 - v0 * (pre / p) ** inv_n if p > pre else v
-
-    v_n = volume(s.p) - dt * q_draw
-
-    def g(p: float) -> float:
-        return volume(p) - v_n - dt * pump_flow(p, p_set, q_max, band)
-
+    v_n = _volume(p_start, p_0, pre, v0, inv_n, c_line) - dt * q_draw
     lo, hi = p_0, math.inf
-    p = s.p if s.p > p_0 else p_0
+    p = p_start if p_start > p_0 else p_0
     for _ in range(100):
-        r = g(p)
+        r = (_volume(p, p_0, pre, v0, inv_n, c_line) - v_n
+             - dt * pump_flow(p, p_set, q_max, band))
         if r > 0.0:
             hi = p
         else:
@@ -253,15 +267,16 @@ def supply_step(s: SupplyState, dt: float, q_draw: float, sp: SupplyParams) -> S
         if not lo < q < hi:
             q = 2.0 * p if hi == math.inf else 0.5 * (lo + hi)
         if q <= p_0:
-            if g(p_0) >= 0.0:  # the draw empties the node down to tank pressure
-                p = p_0
-                q_pump = pump_flow(p, p_set, q_max, band)
-                q_acc = (volume(p) - v_n - dt * q_draw) / dt
-                return SupplyState(p, q_pump, q_acc, q_pump - q_acc)
+            g_0 = (_volume(p_0, p_0, pre, v0, inv_n, c_line) - v_n
+                   - dt * pump_flow(p_0, p_set, q_max, band))
+            if g_0 >= 0.0:  # the draw empties the node down to tank pressure
+                q_pump = pump_flow(p_0, p_set, q_max, band)
+                q_acc = (_volume(p_0, p_0, pre, v0, inv_n, c_line) - v_n - dt * q_draw) / dt
+                return p_0, q_pump, q_acc, q_pump - q_acc
             q = 0.5 * (p_0 + p)
         p = q
     q_pump = pump_flow(p, p_set, q_max, band)
-    return SupplyState(p, q_pump, q_pump - q_draw, q_draw)
+    return p, q_pump, q_pump - q_draw, q_draw
 
 
 class SharedSupply:
@@ -277,18 +292,24 @@ class SharedSupply:
         p_port: Pressure at the P ports after the last step [Pa].
     """
 
-    def __init__(self, params: SupplyParams, q_draw: float = 0.0):
-        """At rest under ``q_draw`` [m^3/s] (`steady_pressure`)."""
+    def __init__(self, params: SupplyParams, q_draw: float = 0.0, stepper=None):
+        """At rest under ``q_draw`` [m^3/s] (`steady_pressure`).
+
+        ``stepper``: `step_pressure` or a compiled copy of it
+        (`legsim.hydraulics.compiled.step_pressure`); `step_pressure` by default.
+        """
         self.params = params
         p = steady_pressure(q_draw, params)
         q = pump_flow(p, params.set_point, params.pump_flow_limit, params.regulation_band)
         self.state = SupplyState(p, q, 0.0, q_draw)
         self.p_port = port_pressure(p, q_draw, params.line_resistance, params.return_pressure)
+        self._stepper = step_pressure if stepper is None else stepper
+        self._constants = step_constants(params)
 
     def step(self, dt: float, q_draw: float) -> float:
         """Advance by ``dt`` [s] under the held draw ``q_draw`` [m^3/s]; P-port pressure [Pa]."""
         sp = self.params
-        self.state = s = supply_step(self.state, dt, q_draw, sp)
+        self.state = s = SupplyState(*self._stepper(self.state.p, dt, q_draw, *self._constants))
         self.p_port = port_pressure(s.p, s.q_draw, sp.line_resistance, sp.return_pressure)
         return self.p_port
 

@@ -69,12 +69,13 @@ class SupplyLink:
 
         self._kernels = ((compiled.supply_draws, compiled.hold_supply_pressure)
                          if coupling.compiled else None)
+        step = compiled.step_pressure if coupling.compiled else None
         self._fresh = False
         self._q = 0.0
-        self.supply = SharedSupply(params, self._draw())
+        self.supply = SharedSupply(params, self._draw(), step)
         for _ in range(5):  # at rest: the draw at the pressure the draw gives (a fixed point)
             self._start_at(self.supply.p_port)
-            self.supply = SharedSupply(params, self._draw())
+            self.supply = SharedSupply(params, self._draw(), step)
         self._start_at(self.supply.p_port)
 
     def _start_at(self, p_s: float) -> None:
