@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from legsim.kinematics import leg_math as lm
+
 JOINTS = ("hip", "knee")
 
 
@@ -150,6 +152,7 @@ class LegGeometry:
                     f"{joint}_range {lo, hi} makes the {joint} cylinder pass through a dead "
                     "centre (pins in line with the axis): its length is not monotonic"
                 )
+        object.__setattr__(self, "_row", lm.planar_row(self))  # legsim.kinematics.leg_math
 
     @property
     def thigh_length(self) -> float:
@@ -256,28 +259,14 @@ def foot_ik(geom: LegGeometry, x: float, z: float) -> tuple[float, float]:
         ValueError: If the point is closer than ``|l1 - l2|`` or farther than
             ``l1 + l2`` from the hip axis.
     """
-    l1, l2 = geom.thigh_length, geom.shank_length
-    r = math.hypot(x, z)
-    r_min, r_max = abs(l1 - l2), l1 + l2
-    if not r_min <= r <= r_max:
+    q_hip, q_knee = lm.planar_ik(geom._row, float(x), float(z))
+    if q_hip != q_hip:
+        l1, l2 = geom.thigh_length, geom.shank_length
         raise ValueError(
-            f"foot point ({x:.4f}, {z:.4f}) m is {r:.4f} m from the hip axis; the leg "
-            f"reaches from {r_min:.4f} m to {r_max:.4f} m"
+            f"foot point ({x:.4f}, {z:.4f}) m is {math.hypot(x, z):.4f} m from the hip axis; "
+            f"the leg reaches from {abs(l1 - l2):.4f} m to {l1 + l2:.4f} m"
         )
-    cos_delta = (r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
-    delta = math.acos(min(1.0, max(-1.0, cos_delta)))
-    # delta = polar(foot_in_shank) + theta_k - polar(knee_in_thigh): the knee branch.
-    sk, sh = geom.knee_axis_sign, geom.hip_axis_sign
-    offset_k = _polar(geom.foot_in_shank) - _polar(geom.knee_in_thigh)
-    knee_mid = sk * 0.5 * sum(geom.knee_range)
-    if math.sin(knee_mid + offset_k) < 0.0:
-        delta = -delta
-    tk = _wrap_near(delta - offset_k, knee_mid)
-    c, s = math.cos(tk), math.sin(tk)  # knee_in_thigh + _rotate(tk, foot_in_shank), in floats
-    f0, f1 = geom.foot_in_shank
-    v = (geom.knee_in_thigh[0] + (f0 * c + f1 * s), geom.knee_in_thigh[1] + (-f0 * s + f1 * c))
-    th = _wrap_near(_polar((x, z)) - _polar(v), sh * 0.5 * sum(geom.hip_range))
-    return sh * th, sk * tk
+    return q_hip, q_knee
 
 
 def cylinder_length(geom: LegGeometry, joint: str, q: float) -> float:
