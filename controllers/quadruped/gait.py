@@ -68,8 +68,11 @@ def speed_profile(t: float, start: float, speed: float, ramp: float) -> float:
 
 
 def rpy_from_quat(q: np.ndarray) -> tuple[float, float, float]:
-    """Roll, pitch, yaw [rad] (z-y-x) of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = (float(v) for v in q)
+    """Roll, pitch, yaw [rad] (z-y-x) of a unit quaternion (w, x, y, z).
+
+    Plain float arithmetic: `controllers.quadruped.body_compiled` compiles this source.
+    """
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
     roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
     pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
     yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))

@@ -30,6 +30,7 @@ import numpy as np
 from controllers.base import Controller, ForceReference, HduMeasurement, Mode
 from controllers.quadruped.compiled_impedance import CompiledImpedance, supported
 from legsim.hydraulics.params import HduParams
+from legsim.kinematics import compiled as kc
 from legsim.kinematics import quadruped as qk
 from legsim.kinematics.quadruped import QuadLeg
 
@@ -75,6 +76,7 @@ class QuadJoints:
                  models: Sequence[HduParams], dt: float, q_map: tuple[float, float, float],
                  stiffness: np.ndarray, damping: np.ndarray):
         self.legs = tuple(legs)
+        self._rows = kc.rows(self.legs)
         self.mode = mode
         ks, cs = [], []
         for leg in self.legs:
@@ -102,9 +104,13 @@ class QuadJoints:
         return np.array([c.x_D for c in self.hdus])
 
     def references(self, q_ref: Sequence[tuple[float, float, float]]) -> np.ndarray:
-        """Piston references (12,) [m] of the legs' joint references."""
-        return np.array([x for leg, q in zip(self.legs, q_ref, strict=True)
-                         for x in qk.piston_positions(leg, q)])
+        """Piston references (12,) [m] of the legs' joint references (4, 3) [rad] (compiled)."""
+        q = np.asarray(q_ref, dtype=np.float64)
+        if q.shape != (len(self.legs), 3):
+            raise ValueError(f"q_ref must be ({len(self.legs)}, 3) joint angles, got {q.shape}")
+        out = np.empty(3 * len(self.legs))
+        kc.piston_positions(self._rows, q, out)
+        return out
 
     def _reference(self, i: int, x: float, f: float):
         if self.force_reference:

@@ -44,8 +44,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.quadruped import body_compiled as bc
 from controllers.quadruped import gait
 from controllers.quadruped.force_distribution import distribute_into
+from legsim.kinematics import compiled as kc
 from legsim.kinematics import quadruped as qk
 from legsim.kinematics.quadruped import QuadLeg
 
@@ -126,12 +128,6 @@ class BodyMeasurement:
     foot_force: np.ndarray
 
 
-def _rot_rp(roll: float, pitch: float) -> tuple[tuple[float, float, float], ...]:
-    """``R_rp = R_y(pitch) R_x(roll)``: trunk -> level frame, its rows as floats."""
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    return ((cp, sp * sr, sp * cr), (0.0, cr, -sr), (-sp, cp * sr, cp * cr))
-
-
 class WholeBody:
     """Trunk posture, stance and trot above `controllers.quadruped.joints.QuadJoints`.
 
@@ -164,7 +160,7 @@ class WholeBody:
         self._p_td = self.nominal.copy()
         self._p_lo = self.nominal.copy()
         self._t_td = np.zeros(4)
-        self.q_ref = [home] * 4
+        self.q_ref = np.array([home] * 4)
         self.height = s.height
         self.velocity = np.zeros(3)
         self.v_des = 0.0
@@ -172,45 +168,13 @@ class WholeBody:
         self._a_v = 1.0 - math.exp(-2.0 * math.pi * s.velocity_filter * dt)
         self._yaw0: float | None = None
         self.lost: int | None = None
-        self._miss = np.zeros(4)
+        self._miss = [0.0] * 4  # time without contact per stance foot [s]
         self._shift = np.zeros(3)
-        self._hip = [leg.hip.tolist() for leg in legs]
         self._nominal = self.nominal.tolist()
-        self._sign = [leg.sign.tolist() for leg in legs]
+        self._rows = kc.rows(legs)
+        self._rpy, self._rrp, self._w = np.zeros(3), np.zeros((3, 3)), np.zeros(3)
+        self._feet, self._jac = np.zeros((4, 3)), np.zeros((4, 3, 3))
         self._out: int | None = None  # standing: the foot the distribution leaves out
-
-    def _estimate(self, m: BodyMeasurement, rrp, feet_h: list, w: list[float]) -> None:
-        c = self.contact
-        if not c.any():
-            return
-        idx = np.nonzero(c)[0].tolist()
-        n = len(idx)
-        h = 0.0
-        for i in idx:
-            h += feet_h[i][2]
-        self.height = float(self.s.foot_radius - h / n)
-        wx, wy, wz = w
-        v0 = v1 = v2 = 0.0
-        qd = m.qd.tolist()
-        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
-        for i in idx:
-            (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = self._jac[i]
-            g0, g1, g2 = self._sign[i]
-            d0, d1, d2 = qd[i]
-            t0 = g0 * (j00 * d0 + j01 * d1 + j02 * d2)  # v_t = sign (J q')
-            t1 = g1 * (j10 * d0 + j11 * d1 + j12 * d2)
-            t2 = g2 * (j20 * d0 + j21 * d1 + j22 * d2)
-            px, py, pz = feet_h[i]
-            v0 -= wy * pz - wz * py
-            v1 -= wz * px - wx * pz
-            v2 -= wx * py - wy * px
-            v0 -= a0 * t0 + a1 * t1 + a2 * t2  # R_rp v_t
-            v1 -= b0 * t0 + b1 * t1 + b2 * t2
-            v2 -= c0 * t0 + c1 * t1 + c2 * t2
-        a = self._a_v
-        u0, u1, u2 = self.velocity.tolist()
-        self.velocity[:] = (u0 + a * (v0 / n - u0), u1 + a * (v1 / n - u1),
-                            u2 + a * (v2 / n - u2))
 
     def _wrench(self, w: list[float]) -> np.ndarray:
         s = self.s
@@ -224,16 +188,18 @@ class WholeBody:
     def _stand(self) -> None:
         """Standing: every foot in stance, unless one lost its foothold (module doc)."""
         s = self.s
-        if self.lost is None:
-            miss = self.stance & ~self.contact
-            self._miss = np.where(miss, self._miss + self.dt, 0.0)
-            if self._out is None and int(miss.sum()) == 1:  # one foot unloaded, three touch
-                self._out = int(np.nonzero(miss)[0][0])
-            elif self._out is not None and self.contact[self._out]:
+        if self.lost is None:  # floats and bools: numpy costs more than it saves on 4 feet
+            contact = self.contact.tolist()
+            miss = [st and not c for st, c in zip(self.stance.tolist(), contact, strict=True)]
+            dt = self.dt
+            self._miss = [m + dt if x else 0.0 for m, x in zip(self._miss, miss, strict=True)]
+            if self._out is None and sum(miss) == 1:  # one foot unloaded, three touch
+                self._out = miss.index(True)
+            elif self._out is not None and contact[self._out]:
                 self._out = None  # it touches again before loss_delay: no loss
-            lost = np.nonzero(self._miss > s.loss_delay)[0]
-            if lost.size and int(self.contact.sum()) >= 2:
-                self.lost = int(lost[0])
+            lost = [i for i, m in enumerate(self._miss) if m > s.loss_delay]
+            if lost and sum(contact) >= 2:
+                self.lost = lost[0]
                 self.stance[self.lost] = False
                 self._out = self.lost
         if self.lost is None:
@@ -288,30 +254,19 @@ class WholeBody:
 
         The loads are ``F = -J_c(q)^T f`` of each leg's desired ground force
         ``f`` (canonical frame) at the measured posture: positive pressing,
-        what `QuadJoints` takes.
+        what `QuadJoints` takes. The legs' work is compiled
+        (`controllers.quadruped.body_compiled`): `bc.sense` before the gait,
+        `bc.targets` after the distribution.
         """
         s = self.s
-        self.rpy = roll, pitch, yaw = gait.rpy_from_quat(m.quat)
+        rpy, rrp, feet, jac, w = self._rpy, self._rrp, self._feet, self._jac, self._w
+        self.height = bc.sense(self._rows, m.quat, m.gyro, m.q, m.qd, m.foot_force,
+                               s.contact_force, s.foot_radius, self._a_v, rpy, rrp, feet, jac,
+                               w, self.contact, self.velocity, self.height)
+        self.rpy = roll, pitch, yaw = rpy.tolist()
         if self._yaw0 is None:
             self._yaw0 = yaw
-        rrp = _rot_rp(roll, pitch)
-        qs = m.q.tolist()
-        legs = self.legs
-        feet_h, jac = [], []
-        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
-        for i, leg in enumerate(legs):
-            p, j = qk.foot_point_and_jacobian(leg, qs[i])
-            h, g = self._hip[i], self._sign[i]
-            x, y, z = h[0] + g[0] * p[0], h[1] + g[1] * p[1], h[2] + g[2] * p[2]
-            feet_h.append((a0 * x + a1 * y + a2 * z, b0 * x + b1 * y + b2 * z,
-                           c0 * x + c1 * y + c2 * z))  # R_rp p
-            jac.append(j)
-        self._jac = jac
-        self.contact = m.foot_force[:, 2] > s.contact_force
-        g0, g1, g2 = m.gyro.tolist()
-        w = [a0 * g0 + a1 * g1 + a2 * g2, b0 * g0 + b1 * g1 + b2 * g2,
-             c0 * g0 + c1 * g1 + c2 * g2]
-        self._estimate(m, rrp, feet_h, w)
+        w_l = w.tolist()
         self.v_des = gait.speed_profile(t, s.speed_time, s.speed, s.speed_ramp)
         self._gait(t)
         use = self.stance & self.contact
@@ -320,39 +275,11 @@ class WholeBody:
             use[self._out] = False
         if not use.any():
             use = self.stance
-        f = np.zeros((4, 3))
-        used = use.tolist()
-        distribute_into(self._wrench(w), np.array(feet_h), use, s.mu, s.f_min, f)
+        f = np.empty((4, 3))
+        distribute_into(self._wrench(w_l), feet, use, s.mu, s.f_min, f)
         self.f_des = f
-        return self._joint_targets(qs, jac, used, rrp, f.tolist())
-
-    def _joint_targets(self, qs, jac, used, rrp, f_l) -> tuple[np.ndarray, np.ndarray]:
-        """Joint references from ``p_ref`` and feedforward loads ``-J_c^T f`` (see `update`)."""
-        (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = rrp
-        q_ref = []
-        loads = [0.0] * 12
-        p_ref = self.p_ref.tolist()
-        upright = self._out is None  # a foot out: the references stay in the trunk frame
-        for i, leg in enumerate(self.legs):
-            h, g = self._hip[i], self._sign[i]
-            x, y, z = p_ref[i]  # R_rp^T p, then to the canonical frame
-            pt = ((a0 * x + b0 * y + c0 * z, a1 * x + b1 * y + c1 * z,
-                   a2 * x + b2 * y + c2 * z) if upright else (x, y, z))
-            try:
-                q = qk.foot_ik(leg, (g[0] * (pt[0] - h[0]), g[1] * (pt[1] - h[1]),
-                                     g[2] * (pt[2] - h[2])))
-            except ValueError:
-                q = self.q_ref[i]
-            q_ref.append(q)
-            if used[i]:
-                arms = qk.moment_arms(leg, qs[i]).tolist()
-                x, y, z = f_l[i]
-                y0 = g[0] * (a0 * x + b0 * y + c0 * z)  # sign R_rp^T f
-                y1 = g[1] * (a1 * x + b1 * y + c1 * z)
-                y2 = g[2] * (a2 * x + b2 * y + c2 * z)
-                (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = jac[i]
-                loads[3 * i] = -(j00 * y0 + j10 * y1 + j20 * y2) / arms[0]  # -J^T f / r
-                loads[3 * i + 1] = -(j01 * y0 + j11 * y1 + j21 * y2) / arms[1]
-                loads[3 * i + 2] = -(j02 * y0 + j12 * y1 + j22 * y2) / arms[2]
-        self.q_ref = q_ref
-        return np.array(q_ref), np.array(loads)
+        q_ref, loads = self.q_ref.copy(), np.empty(12)
+        bc.targets(self._rows, self.p_ref, rrp, self._out is None, m.q, jac, use, f, q_ref,
+                   loads)
+        self.q_ref = q_ref  # a reference out of reach kept its last value
+        return q_ref.copy(), loads

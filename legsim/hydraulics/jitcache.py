@@ -30,10 +30,10 @@ stamp follows a module wherever it moves; `tests/test_plant_jit.py` checks that
 every module the compiled code is built from is listed)."""
 
 
-def source_files() -> list[Path]:
-    """The files of `SOURCES`, in order."""
+def source_files(sources: tuple[str, ...] = SOURCES) -> list[Path]:
+    """The files of ``sources`` (module import names; `SOURCES` by default), in order."""
     out = []
-    for name in SOURCES:
+    for name in sources:
         spec = importlib.util.find_spec(name)
         if spec is None or spec.origin is None:
             raise ModuleNotFoundError(f"jitcache: compiled source {name} not found")
@@ -41,10 +41,10 @@ def source_files() -> list[Path]:
     return out
 
 
-def sources_hash() -> str:
-    """SHA-1 of the compiled sources, in `SOURCES` order."""
+def sources_hash(sources: tuple[str, ...] = SOURCES) -> str:
+    """SHA-1 of the compiled sources, in order (`SOURCES` by default)."""
     h = hashlib.sha1()
-    for path in source_files():
+    for path in source_files(sources):
         h.update(path.read_bytes())
     return h.hexdigest()
 
@@ -65,13 +65,15 @@ def njit_cached(fn):
         return njit(fn)
 
 
-def guard(*dispatchers) -> None:
+def guard(*dispatchers, sources: tuple[str, ...] = SOURCES) -> None:
     """Flush the on-disk cache of each numba dispatcher whose sources changed.
 
     Args:
         *dispatchers: ``@njit(cache=True)`` functions.
+        sources: The modules compiled into them (import names), besides their own
+            file (which numba checks itself); `SOURCES`, the plant's, by default.
     """
-    digest = sources_hash()
+    digest = sources_hash(sources)
     for f in dispatchers:
         cache = getattr(f, "_cache", None)
         path = getattr(cache, "cache_path", None)
