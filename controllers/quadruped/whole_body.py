@@ -263,7 +263,7 @@ class WholeBody:
         self.height = bc.sense(self._rows, m.quat, m.gyro, m.q, m.qd, m.foot_force,
                                s.contact_force, s.foot_radius, self._a_v, rpy, rrp, feet, jac,
                                w, self.contact, self.velocity, self.height)
-        self.rpy = roll, pitch, yaw = rpy.tolist()
+        self.rpy = roll, pitch, yaw = tuple(rpy.tolist())
         if self._yaw0 is None:
             self._yaw0 = yaw
         w_l = w.tolist()
