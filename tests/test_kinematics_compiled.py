@@ -176,7 +176,7 @@ def test_whole_body_update_is_the_kinematics_of_its_references_and_forces(legs, 
 @pytest.mark.parametrize("name", ["legsim.kinematics.compiled",
                                   "controllers.quadruped.body_compiled"])
 def test_the_cache_stamp_covers_every_module_the_kernels_are_built_from(name):
-    """An edit of a compiled-in module must flush the kernels' disk cache (`jitcache.guard`)."""
+    """An edit of a compiled-in module must flush the kernels' disk cache (`legsim.jit.guard`)."""
     import ast
     import importlib
     import importlib.util
@@ -188,5 +188,5 @@ def test_the_cache_stamp_covers_every_module_the_kernels_are_built_from(name):
         f"{node.module}.{a.name}") else node.module
         for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.module
         and node.module.split(".")[0] in ("legsim", "controllers") for a in node.names}
-    imported.discard("legsim.hydraulics.jitcache")
+    imported.discard("legsim.jit")
     assert imported | {name} <= set(module.SOURCES)

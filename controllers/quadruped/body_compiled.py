@@ -23,12 +23,12 @@ import numpy as np
 from numba import njit
 
 from controllers.quadruped import gait
-from legsim.hydraulics import jitcache
+from legsim import jit
 from legsim.kinematics import compiled as kc
 from legsim.kinematics import leg_math as lm
 
 SOURCES = (*kc.SOURCES, "controllers.quadruped.gait", "controllers.quadruped.body_compiled")
-"""The modules compiled into the kernels here (the stamp of `jitcache.guard`)."""
+"""The modules compiled into the kernels here (the stamp of `legsim.jit.guard`)."""
 
 _rpy = njit(cache=False)(gait.rpy_from_quat)
 _HX, _SX = lm.HIP_X, lm.SIGN_X
@@ -83,7 +83,7 @@ def estimate(r, feet, jac, qd, rrp, w, contact, foot_radius, a_v, velocity,
     return foot_radius - h / n
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def sense(r, quat, gyro, q, qd, force, contact_force, foot_radius, a_v, rpy, rrp, feet, jac,
           w, contact, velocity, height):  # pragma: no cover - compiled
     """One sample's measurement side into the output arrays; returns the height estimate [m].
@@ -126,7 +126,7 @@ def sense(r, quat, gyro, q, qd, force, contact_force, foot_radius, a_v, rpy, rrp
     return estimate(r, feet, jac, qd, rrp, w, contact, foot_radius, a_v, velocity, height)
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def targets(r, p_ref, rrp, upright, q, jac, use, f, q_ref, loads):  # pragma: no cover - compiled
     """Joint references into ``q_ref`` and feedforward loads ``-J_c^T f`` into ``loads`` (12,).
 
@@ -166,4 +166,4 @@ def targets(r, p_ref, rrp, upright, q, jac, use, f, q_ref, loads):  # pragma: no
     return missed
 
 
-jitcache.guard(sense, targets, sources=SOURCES)
+jit.guard(sense, targets, sources=SOURCES)

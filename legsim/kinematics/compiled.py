@@ -22,11 +22,11 @@ from types import FunctionType, ModuleType
 import numpy as np
 from numba import njit
 
-from legsim.hydraulics import jitcache
+from legsim import jit
 from legsim.kinematics import leg_math
 
 SOURCES = ("legsim.kinematics.leg_math", "legsim.kinematics.compiled")
-"""The modules compiled into the kernels here (the stamp of `jitcache.guard`)."""
+"""The modules compiled into the kernels here (the stamp of `legsim.jit.guard`)."""
 
 _jit = njit(cache=False)
 
@@ -61,7 +61,7 @@ def rows(legs) -> np.ndarray:
     return np.array([leg.row for leg in legs], dtype=np.float64)
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def feet_and_jacobians(r, q, p, jac):  # pragma: no cover - compiled
     """Each leg's canonical foot point into ``p`` and its Jacobian into ``jac`` at ``q``."""
     for k in range(r.shape[0]):
@@ -71,14 +71,14 @@ def feet_and_jacobians(r, q, p, jac):  # pragma: no cover - compiled
             jac[k, i, 0], jac[k, i, 1], jac[k, i, 2] = jk[i]
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def piston_positions(r, q, out):  # pragma: no cover - compiled
     """Piston positions of each leg's posture ``q`` into ``out`` (3 n,) [m], leg by leg."""
     for k in range(r.shape[0]):
         out[3 * k], out[3 * k + 1], out[3 * k + 2] = _pistons(r[k], q[k, 0], q[k, 1], q[k, 2])
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def inverse_kinematics(r, p, q):  # pragma: no cover - compiled
     """Each leg's angles putting its foot at canonical ``p[k]`` into ``q[k]``.
 
@@ -97,7 +97,7 @@ def inverse_kinematics(r, p, q):  # pragma: no cover - compiled
     return missed
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def cylinder_loads(r, q, jac, f, use, out):  # pragma: no cover - compiled
     """Cylinder loads ``-J^T f / r`` [N] of canonical foot forces ``f`` (4, 3) [N] into ``out``.
 
@@ -116,12 +116,12 @@ def cylinder_loads(r, q, jac, f, use, out):  # pragma: no cover - compiled
         out[3 * k + 2] = -(jac[k, 0, 2] * y0 + jac[k, 1, 2] * y1 + jac[k, 2, 2] * y2) / r2
 
 
-@jitcache.njit_cached
+@jit.njit_cached
 def moment_arms(r, q, out):  # pragma: no cover - compiled
     """Moment arms of each leg at ``q`` into ``out`` (3 n,) [m], leg by leg."""
     for k in range(r.shape[0]):
         out[3 * k], out[3 * k + 1], out[3 * k + 2] = _arms(r[k], q[k, 0], q[k, 1], q[k, 2])
 
 
-jitcache.guard(feet_and_jacobians, piston_positions, inverse_kinematics, cylinder_loads,
+jit.guard(feet_and_jacobians, piston_positions, inverse_kinematics, cylinder_loads,
                moment_arms, sources=SOURCES)
