@@ -55,5 +55,5 @@ def test_the_cache_stamp_of_the_compiled_sample_covers_what_it_is_built_from():
     tree = ast.parse(Path(importlib.util.find_spec(fast.__name__).origin).read_text())
     imported = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
                 and node.module and node.module.split(".")[0] in ("legsim", "controllers")}
-    imported.discard("legsim.hydraulics.jitcache")
+    imported.discard("legsim.jit")
     assert imported | {fast.__name__} <= set(fast.SOURCES)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from controllers.quadruped.compiled_impedance import XD_COLUMN, impedance_sample
-from legsim.hydraulics.jitcache import guard, njit_cached
+from legsim.jit import guard, njit_cached
 from legsim.rigs.quadruped.compiled import cylinder_loads_cdof, fill_row, rows_suspect
 from legsim.rigs.quadruped.signals import FEET_COLUMN, HDU_COLUMN
 from legsim.sim.compiled import BIAS_ADDRESSES, velocity_bias
