@@ -291,3 +291,35 @@ def test_the_compiled_supply_step_is_the_python_one_to_the_last_bit(p, q_draw, d
 
     k = step_constants(SupplyParams())
     assert compiled.step_pressure(p, dt, q_draw, *k) == step_pressure(p, dt, q_draw, *k)
+
+
+def test_the_compiled_link_steps_and_reports_the_supply_as_shared_supply_does():
+    """Each period: the state SharedSupply.step would give, the row the Python link builds."""
+    from legsim.run import build_rig
+    from legsim.scenario.files import load_scenario
+    from legsim.scenario.resolve import with_overrides
+
+    rig = build_rig(with_overrides(load_scenario("bench-supply-draw"), {"sim.duration": 0.3}))
+    link, c = rig.coupling.supply, rig.coupling
+    if not c.compiled:
+        pytest.skip("compiled coupling unavailable")
+    period, dt = 1e-3, 1e-4
+    c.model.opt.timestep = dt
+    sp = link.supply.params
+    for k in range(300):
+        c.step1()
+        rig.sample(k, k * period)
+        row = np.array(link.row())
+        s = link.supply.state
+        expect = [link.supply.p_port, s.p, s.q_pump, s.q_acc, float(link.draws.sum()),
+                  accumulator_oil(s.p, sp.precharge, sp.gas_volume, sp.polytropic_exponent),
+                  s.p * s.q_pump, *link.draws]
+        np.testing.assert_allclose(row, expect, rtol=1e-14, atol=0.0)
+        assert row[1] == s.p and row[6] == s.p * s.q_pump
+        q = row[4]
+        c.substeps(round(period / dt), dt)
+        s1 = supply_step(s, period, q, sp)
+        assert link.supply.state == s1
+        assert link.supply.p_port == port_pressure(s1.p, s1.q_draw, sp.line_resistance,
+                                                   sp.return_pressure)
+        assert all(h.constants.ps == link.supply.p_port for h in link.hdus)

@@ -92,9 +92,12 @@ record_step = _plant_globals["record_step"]
 piston_force = _plant_globals["piston_force"]
 
 _supply_globals = dict(vars(supply_model))
-for _name in ("pump_flow", "_volume", "step_pressure"):
+for _name in ("pump_flow", "_volume", "step_pressure", "gas_volume", "accumulator_oil",
+              "port_pressure"):
     _supply_globals[_name] = _jit(_clone(getattr(supply_model, _name), _supply_globals))
 _step_pressure = _supply_globals["step_pressure"]
+_accumulator_oil = _supply_globals["accumulator_oil"]
+_port_pressure = _supply_globals["port_pressure"]
 
 _unpack = "".join(f"r[{i}], " for i in range(N_CONSTANTS))
 _ns: dict = {"ConstantsTuple": ConstantsTuple}
@@ -173,4 +176,45 @@ def step_pressure(p, dt, q_draw, p_set, q_max, band, p_0, pre, v0, n, c_line):
     return _step_pressure(p, dt, q_draw, p_set, q_max, band, p_0, pre, v0, n, c_line)
 
 
-jitcache.guard(step_pressure, advance_one, supply_draws, hold_supply_pressure)
+SUPPLY_STATE_FIELDS = ("p", "q_pump", "q_acc", "q_draw", "p_port")
+"""The shared supply's state in an array (`supply_row`, `supply_advance`): the
+`legsim.hydraulics.supply.SupplyState` fields [Pa, m^3/s] and the P-port pressure [Pa]."""
+
+
+@jitcache.njit_cached
+def supply_row(state, const, rows, draws, sup, k, out):
+    """A shared supply's signals now into ``out``; the HDUs' summed draw [m^3/s].
+
+    ``out`` = (P-port pressure, node pressure, pump flow, accumulator flow, the draw
+    now, accumulator oil, pump power ``p Q_pump``, each HDU's draw), as
+    `legsim.sim.supply_link.SupplyLink.row`; ``sup`` the supply's state
+    (`SUPPLY_STATE_FIELDS`), ``k`` the `legsim.hydraulics.supply.step_constants`
+    then the line resistance; ``state``, ``const``, ``rows``, ``draws`` as `supply_draws`.
+    """
+    q = supply_draws(state, const, rows, draws)
+    p = sup[0]
+    out[0], out[1], out[2], out[3], out[4] = sup[4], p, sup[1], sup[2], q
+    out[5] = _accumulator_oil(p, k[4], k[5], k[6])
+    out[6] = p * sup[1]
+    for j in range(rows.shape[0]):
+        out[7 + j] = draws[j]
+    return q
+
+
+@jitcache.njit_cached
+def supply_advance(sup, k, const, rows, dt, q_draw):
+    """Step the supply state ``sup`` over ``dt`` [s] under ``q_draw`` and hold its P-port pressure.
+
+    `legsim.hydraulics.supply.SharedSupply.step`, then `hold_supply_pressure`;
+    ``sup`` and ``k`` as `supply_row`. Returns the P-port pressure [Pa].
+    """
+    p, q_pump, q_acc, q_given = _step_pressure(sup[0], dt, q_draw, k[0], k[1], k[2], k[3],
+                                               k[4], k[5], k[6], k[7])
+    p_port = _port_pressure(p, q_given, k[8], k[3])
+    sup[0], sup[1], sup[2], sup[3], sup[4] = p, q_pump, q_acc, q_given, p_port
+    hold_supply_pressure(const, rows, p_port)
+    return p_port
+
+
+jitcache.guard(supply_row, supply_advance, step_pressure, advance_one, supply_draws,
+               hold_supply_pressure)

@@ -26,7 +26,7 @@ import numpy as np
 
 from legsim.hydraulics import equations as hy
 from legsim.hydraulics.plant import HduActuator
-from legsim.hydraulics.supply import SharedSupply, SupplyParams
+from legsim.hydraulics.supply import SharedSupply, SupplyParams, SupplyState, step_constants
 
 SUPPLY_SIGNALS = ("supply.p_s", "supply.p", "supply.Q_pump", "supply.Q_acc", "supply.Q_draw",
                   "supply.V_acc", "supply.power")
@@ -67,7 +67,8 @@ class SupplyLink:
         self.signal_names = SUPPLY_SIGNALS + tuple(f"{h.name}.Q_s" for h in self.hdus)
         from legsim.hydraulics import compiled
 
-        self._kernels = ((compiled.supply_draws, compiled.hold_supply_pressure)
+        self._kernels = ((compiled.supply_draws, compiled.hold_supply_pressure,
+                          compiled.supply_row, compiled.supply_advance)
                          if coupling.compiled else None)
         step = compiled.step_pressure if coupling.compiled else None
         self._fresh = False
@@ -77,6 +78,11 @@ class SupplyLink:
             self._start_at(self.supply.p_port)
             self.supply = SharedSupply(params, self._draw(), step)
         self._start_at(self.supply.p_port)
+        st, sp = self.supply.state, params
+        self._sup = np.array([st.p, st.q_pump, st.q_acc, st.q_draw, self.supply.p_port])
+        """The supply's state (`legsim.hydraulics.compiled.SUPPLY_STATE_FIELDS`), compiled path."""
+        self._k = np.array([*step_constants(sp), sp.line_resistance])
+        self._out = np.zeros(len(self.signal_names))
 
     def _start_at(self, p_s: float) -> None:
         """Hold ``p_s`` [Pa] and move each HDU's chambers by half its change, load kept.
@@ -115,13 +121,37 @@ class SupplyLink:
             self.coupling.hdu_arrays()[1][self.rows, PS_COLUMN] = p_s
 
     def advance(self, period: float) -> None:
-        """Step the supply over ``period`` [s] under the draw now, and hold its pressure."""
+        """Step the supply over ``period`` [s] under the draw now, and hold its pressure.
+
+        On the compiled path one call steps the state array and holds the pressure in
+        the constants rows (`legsim.hydraulics.compiled.supply_advance`); the
+        `SharedSupply` and the HDUs' own constants are then given the same values.
+        """
         q = self._q if self._fresh else self._draw()
         self._fresh = False
-        self._hold(self.supply.step(period, q))
+        if self._kernels is None:
+            self._hold(self.supply.step(period, q))
+            return
+        a = self._sup
+        p_s = self._kernels[3](a, self._k, self.coupling.hdu_arrays()[1], self.rows, period, q)
+        sup = self.supply
+        sup.state = SupplyState(float(a[0]), float(a[1]), float(a[2]), float(a[3]))
+        sup.p_port = p_s
+        for h in self.hdus:
+            h.constants.ps = p_s
 
-    def row(self) -> tuple[float, ...]:
-        """Values of `signal_names` now (the draws are taken now and reused by `advance`)."""
+    def row(self) -> tuple[float, ...] | np.ndarray:
+        """Values of `signal_names` now (the draws are taken now and reused by `advance`).
+
+        On the compiled path an array (`legsim.hydraulics.compiled.supply_row`), the
+        same one each call: copy it before the next.
+        """
+        if self._kernels is not None:
+            state, const = self.coupling.hdu_arrays()
+            self._q = self._kernels[2](state, const, self.rows, self.draws, self._sup, self._k,
+                                       self._out)
+            self._fresh = True
+            return self._out
         q = self._draw()
         self._fresh = True
         sup = self.supply

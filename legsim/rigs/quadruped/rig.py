@@ -129,7 +129,7 @@ class QuadrupedRig(Rig):
         self._sites = np.array(self.foot_sites, dtype=np.intp)
         self._tendons = np.array([c.tendon for c in self.cyl], dtype=np.intp)
         self._retracted = np.array([c.retracted_length for c in self.cyl])
-        self._wrench = np.zeros(6)
+        self._push_view = self.data.xfrc_applied[self.trunk]
         self.leg_lost = False
         d = self.data  # MjData's arrays stay where they are: views of them stay valid
         q, qd = d.qpos[7:19], d.qvel[6:18]
@@ -204,10 +204,9 @@ class QuadrupedRig(Rig):
         return meas, BodyMeasurement(quat, gyro, q43, qd43, f)
 
     def _events(self, t: float) -> float:
-        d = self.data
         push, t0, t1 = self.push
         fy = push if (push and t0 <= t < t1) else 0.0
-        d.xfrc_applied[self.trunk, 1] = fy
+        self._push_view[1] = fy  # the trunk's row of xfrc_applied
         if self.lost is not None and t >= self.loss_time and not self.leg_lost:
             g = self.foot_geom_ids[self.lost]
             self.model.geom_contype[g] = 0
