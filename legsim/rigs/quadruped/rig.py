@@ -108,7 +108,7 @@ class QuadrupedRig(Rig):
         self._u_max = np.array([p.command_max for p in self.params])
         self._nan_ok = {QUAD_SIGNALS.index(f"{n}.x_D") for n, c in
                         zip(HDU_NAMES, self.joints.hdus, strict=True) if math.isnan(c.x_D)}
-        self._checks = 0
+        self._warnings = self.data.warning.number
         self._flag: int | None = None
         self._fast = FastSample(self) if FastSample.applies(self) else None
         """The compiled sample, where it applies (`legsim.rigs.quadruped.fast`)."""
@@ -255,13 +255,11 @@ class QuadrupedRig(Rig):
         """See `Rig.check`: finite signals, pressures within bounds, no MuJoCo warning."""
         if self._flag != 0:  # the compiled sample found all well (0), or did not look (None)
             self._check_row(t, row)
-        self._checks += 1
-        if self._checks % 8 == 0:
-            warn = self.data.warning
-            for w in _BAD_STATE_WARNINGS:
-                n = warn[w].number
-                if n:
-                    raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))
+        warn = self._warnings  # a view of d.warning's counts
+        a, b, c = _BAD_STATE_WARNINGS
+        if warn[a] or warn[b] or warn[c]:
+            w = next(w for w in _BAD_STATE_WARNINGS if warn[w])
+            raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(warn[w]))
 
     def _check_row(self, t: float, row: np.ndarray) -> None:
         total = float(row.sum())
