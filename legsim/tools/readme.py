@@ -92,8 +92,11 @@ def perf_summary() -> str:
     ratios = " and ".join(f"{_span([r['ratio'] for r in rs], '.2f')}x on the {m}"
                           for m, rs in by.items())
     proc = [r for r in rows if r["process_wall_s"] is not None]
+    rtf = " and ".join(f"{_span([r['real_time_factor'] for r in rs], '.2f')}x on the {m}"
+                       for m, rs in by.items())
     parts = [f"Per physics step, the closed loop costs {ratios} of bare MuJoCo stepping the "
-             "same model with constant controls (median of the rounds of each scenario)."]
+             "same model with constant controls (median of the rounds of each scenario). "
+             f"It runs faster than real time on one core: {rtf}."]
     if proc:
         share = _span([100 * r["recording_share_of_process"] for r in proc], ".1f")
         parts.append(f"Writing the recording takes {share} % of the wall time of `legsim run` "

@@ -14,8 +14,9 @@ column, ``r_j`` the moment arm (tendon Jacobian). The foot Jacobians' columns ar
 built from ``cdof`` as ``mj_jac`` builds them
 (`legsim.rigs.quadruped.compiled.cylinder_loads_cdof`). The joint encoders, the IMU
 and the foot force sensors are ideal here (the true joint angles and rates,
-orientation, rate and contact forces); each HDU's own sensors follow
-``sensors.*`` as on the bench and the leg.
+orientation, rate, and the contact forces of the last physics step,
+`FootForceSensors`); each HDU's own sensors follow ``sensors.*`` as on the
+bench and the leg.
 """
 
 from __future__ import annotations
