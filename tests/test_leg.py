@@ -378,3 +378,31 @@ def test_leg_runs_get_the_leg_controller_defaults_unless_set():
     assert bench["controller.feedforward"] is True and bench["controller.velocity_filter"] == 10.0
     assert resolve({"sim.model": "leg", "controller.velocity_filter": 10.0})[
         "controller.velocity_filter"] == 10.0
+
+
+def test_the_foot_load_cell_reads_the_last_steps_force_when_a_contact_starts_at_a_sample():
+    """The foot sensor holds the last mj_step2's force; contacts found by the sample's mj_step1
+    have no force yet (mj_contactForce read there returned stale memory: -85 N, 94 N)."""
+    cfg = load_scenario("leg-switch", {"leg.swing_mode": "none", "controller.mode": "impedance",
+                                       "sim.timestep": 2e-5})
+    rig = LegRig(cfg)
+    c, m, d = rig.coupling, rig.coupling.model, rig.coupling.data
+    m.opt.timestep = 2e-5
+    w = np.zeros(6)
+
+    def contact_force() -> tuple[float, float]:  # world x, z; right after mj_step2
+        f = np.zeros(3)
+        for i in range(d.ncon):
+            mujoco.mj_contactForce(m, d, i, w)
+            f += w[:3] @ d.contact.frame[i].reshape(3, 3)
+        return float(f[0]), float(f[2])
+
+    last, n_last, boundary = (0.0, 0.0), 0, 0
+    for k in range(490):  # the first touchdown, at 0.484 s
+        c.step1()
+        boundary += n_last == 0 and d.ncon > 0  # a contact found by the sample's mj_step1
+        np.testing.assert_allclose(rig.foot_force(), last, rtol=1e-12, atol=1e-9)
+        rig.sample(k, k * 1e-3)
+        c.substeps(50, 2e-5)
+        last, n_last = contact_force(), d.ncon
+    assert boundary == 1

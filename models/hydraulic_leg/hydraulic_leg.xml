@@ -129,6 +129,9 @@
 
   <sensor>
     <touch name="foot_touch" site="foot"/>
+    <!-- the foot's load cell: net force of the foot's contacts, world frame, from mj_step2
+         (MuJoCo gives the force the foot exerts; the ground's on the foot is its negative) -->
+    <contact name="foot_force" geom1="foot" data="force" reduce="netforce"/>
     <framepos name="foot_pos" objtype="site" objname="foot"/>
     <tendonpos name="hip_cylinder_length" tendon="hip_cylinder"/>
     <tendonpos name="knee_cylinder_length" tendon="knee_cylinder"/>

@@ -312,6 +312,7 @@
     <gyro name="imu_gyro" site="imu"/>
     <accelerometer name="imu_accel" site="imu"/>
     <touch name="FL_foot_touch" site="FL_foot"/>
+    <contact name="FL_foot_force" geom1="FL_foot" data="force" reduce="netforce"/>
     <framepos name="FL_foot_pos" objtype="site" objname="FL_foot"/>
     <tendonpos name="FL_hip_cylinder_length" tendon="FL_hip_cylinder"/>
     <tendonpos name="FL_knee_cylinder_length" tendon="FL_knee_cylinder"/>
@@ -319,8 +320,8 @@
     <tendonvel name="FL_knee_cylinder_velocity" tendon="FL_knee_cylinder"/>
     <tendonpos name="FL_haa_cylinder_length" tendon="FL_haa_cylinder"/>
     <tendonvel name="FL_haa_cylinder_velocity" tendon="FL_haa_cylinder"/>
-    <contact name="FL_foot_force" geom1="FL_foot" data="force" reduce="netforce"/>
     <touch name="FR_foot_touch" site="FR_foot"/>
+    <contact name="FR_foot_force" geom1="FR_foot" data="force" reduce="netforce"/>
     <framepos name="FR_foot_pos" objtype="site" objname="FR_foot"/>
     <tendonpos name="FR_hip_cylinder_length" tendon="FR_hip_cylinder"/>
     <tendonpos name="FR_knee_cylinder_length" tendon="FR_knee_cylinder"/>
@@ -328,8 +329,8 @@
     <tendonvel name="FR_knee_cylinder_velocity" tendon="FR_knee_cylinder"/>
     <tendonpos name="FR_haa_cylinder_length" tendon="FR_haa_cylinder"/>
     <tendonvel name="FR_haa_cylinder_velocity" tendon="FR_haa_cylinder"/>
-    <contact name="FR_foot_force" geom1="FR_foot" data="force" reduce="netforce"/>
     <touch name="HL_foot_touch" site="HL_foot"/>
+    <contact name="HL_foot_force" geom1="HL_foot" data="force" reduce="netforce"/>
     <framepos name="HL_foot_pos" objtype="site" objname="HL_foot"/>
     <tendonpos name="HL_hip_cylinder_length" tendon="HL_hip_cylinder"/>
     <tendonpos name="HL_knee_cylinder_length" tendon="HL_knee_cylinder"/>
@@ -337,8 +338,8 @@
     <tendonvel name="HL_knee_cylinder_velocity" tendon="HL_knee_cylinder"/>
     <tendonpos name="HL_haa_cylinder_length" tendon="HL_haa_cylinder"/>
     <tendonvel name="HL_haa_cylinder_velocity" tendon="HL_haa_cylinder"/>
-    <contact name="HL_foot_force" geom1="HL_foot" data="force" reduce="netforce"/>
     <touch name="HR_foot_touch" site="HR_foot"/>
+    <contact name="HR_foot_force" geom1="HR_foot" data="force" reduce="netforce"/>
     <framepos name="HR_foot_pos" objtype="site" objname="HR_foot"/>
     <tendonpos name="HR_hip_cylinder_length" tendon="HR_hip_cylinder"/>
     <tendonpos name="HR_knee_cylinder_length" tendon="HR_knee_cylinder"/>
@@ -346,7 +347,6 @@
     <tendonvel name="HR_knee_cylinder_velocity" tendon="HR_knee_cylinder"/>
     <tendonpos name="HR_haa_cylinder_length" tendon="HR_haa_cylinder"/>
     <tendonvel name="HR_haa_cylinder_velocity" tendon="HR_haa_cylinder"/>
-    <contact name="HR_foot_force" geom1="HR_foot" data="force" reduce="netforce"/>
   </sensor>
   <custom>
     <numeric name="FL_hip_cylinder_retracted_length" data="0.2004"/>

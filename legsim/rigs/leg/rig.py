@@ -39,7 +39,6 @@ import math
 import operator
 
 import mujoco
-import numpy as np
 
 from controllers.base import HduMeasurement
 from controllers.plant_model import ModelErrors, controller_model
@@ -132,7 +131,8 @@ class LegRig(Rig):
             if sum(int(m.ten_J_colind[a + i]) == dof for i in range(n)) != 1:
                 raise ModelError(f"tendon of {c.hdu.name} does not span its joint")
         self._checks = 0
-        self._wrench = np.zeros(6)
+        self._force_adr = int(m.sensor_adr[element_id(m, mujoco.mjtObj.mjOBJ_SENSOR,
+                                                        "foot_force")])
 
     # --- set-up -------------------------------------------------------------------
 
@@ -201,27 +201,15 @@ class LegRig(Rig):
         self.trapdoor_open = True
 
     def foot_force(self) -> tuple[float, float]:
-        """Ground reaction on the foot, world x and z [N] (a foot load cell).
+        """Ground reaction on the foot, world x and z [N] (the foot's load cell).
 
-        Sum of `mj_contactForce` over the foot's contacts, rotated from each
-        contact frame (rows: normal, tangent 1, tangent 2) to the world.
+        The ``foot_force`` contact sensor of the model (``reduce="netforce"``):
+        the net force of the foot's contacts over the last physics step,
+        computed in ``mj_step2`` and kept through ``mj_step1``, negated (MuJoCo
+        gives the force the foot exerts on the ground).
         """
-        m, d = self.model, self.data
-        fx = fz = 0.0
-        w = self._wrench
-        foot = self.foot_geom
-        for i in range(d.ncon):
-            con = d.contact[i]
-            g1, g2 = con.geom1, con.geom2
-            if g1 != foot and g2 != foot:
-                continue
-            mujoco.mj_contactForce(m, d, i, w)
-            fn, f1, f2 = w[0], w[1], w[2]
-            fr = con.frame.tolist()  # rows: normal, tangent 1, tangent 2 (world)
-            sign = 1.0 if g2 == foot else -1.0  # the force acts on geom2 from geom1
-            fx += sign * float(fn * fr[0] + f1 * fr[3] + f2 * fr[6])
-            fz += sign * float(fn * fr[2] + f1 * fr[5] + f2 * fr[8])
-        return fx, fz
+        sd, a = self.data.sensordata, self._force_adr
+        return -float(sd[a]), -float(sd[a + 2])
 
     def sample(self, k: int, t: float) -> tuple[float, ...]:
         """See `Rig.sample`."""
@@ -265,7 +253,7 @@ class LegRig(Rig):
         sh, sk = self.cyl[0].hdu.state, self.cyl[1].hdu.state
         qp, qv = d.qpos, d.qvel
         (ah, ak), (dh, dk) = self.qadr[1:], self.dofs
-        f = self.foot_force() if d.ncon else (0.0, 0.0)
+        f = self.foot_force()
         ctrl = d.ctrl
         rods = (float(ctrl[self.cyl[0].actuator]), float(ctrl[self.cyl[1].actuator]))
         return self.sensing.read(k, (hip, knee), ((sh.p_1, sh.p_2), (sk.p_1, sk.p_2)),

@@ -168,9 +168,6 @@ def _leg(mount: LegMount):
     leg.custom.add("numeric", name="haa_cylinder_stroke", data=[HAA_STROKE])
     leg.sensor.add("tendonpos", name="haa_cylinder_length", tendon="haa_cylinder")
     leg.sensor.add("tendonvel", name="haa_cylinder_velocity", tendon="haa_cylinder")
-    # the foot's force sensor: the net force of the foot's contacts, world frame, computed
-    # in mj_step2 with the constraint forces; MuJoCo gives the force the foot exerts
-    leg.sensor.add("contact", name="foot_force", geom1="foot", data="force", reduce="netforce")
     return leg
 
 

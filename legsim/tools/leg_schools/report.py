@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +18,17 @@ def still(o: dict[str, Any]) -> bool:
 
 def _status(o: dict[str, Any]) -> str:
     return "" if o["status"] == "completed" else f" ({o['status']})"
+
+
+def _when(message: str) -> str:
+    """`` at t = ... s`` from a divergence message, or nothing."""
+    m = re.search(r"at t = ([-+0-9.eE]+) s", message)
+    return f" at {m.group(1)} s" if m else ""
+
+
+def _figure(value: float, fmt: str, unit: str = "") -> str:
+    """``value`` formatted, or "-" for a figure a run did not reach (NaN)."""
+    return "-" if value != value else f"{value:{fmt}}{unit}"
 
 
 def main_table(res: Results, weight: float) -> list[str]:
@@ -221,8 +233,9 @@ def switch_table(res: Results, kind: str = "switch") -> list[str]:
         o = res[f"{kind}|{name}"]
         e = o["extra"]
         lines.append(
-            f"| {label}{_status(o)} | {e['first_peak_force']:.0f} | "
-            f"{e['second_peak_force']:.0f} | {e['stance_std_late']:.1f} | "
+            f"| {label}{_status(o)} | {_figure(e['first_peak_force'], '.0f')} | "
+            f"{_figure(e['second_peak_force'], '.0f')} | "
+            f"{_figure(e['stance_std_late'], '.1f')} | "
             f"{o['peak_speed'][0]:.2f} / {o['peak_speed'][1]:.2f} | {sum(o['stalls'])} | "
             f"{o['chatter']} | {e['switches'] if name == 'hybrid' else '-'} |")
     return lines
@@ -237,8 +250,12 @@ def switch_findings(res: Results) -> list[str]:
         out.append(
             f"- {sens} sensors: the hybrid {h['status']}, first landing "
             f"{he['first_peak_force']:.0f} N against {pe['first_peak_force']:.0f} N for the "
-            f"paper's impedance ({p['status']}), stance std {he['stance_std_late']:.1f} against "
-            f"{pe['stance_std_late']:.1f} N, peak knee speed {h['peak_speed'][1]:.2f} against "
+            f"paper's impedance ({p['status']}"
+            + ("" if p["status"] == "completed" else _when(p["message"]))
+            + f"), stance std {he['stance_std_late']:.1f} N against "
+            + (f"{pe['stance_std_late']:.1f} N" if pe["stance_std_late"] == pe["stance_std_late"]
+               else "none (no stance to measure)")
+            + f", peak knee speed {h['peak_speed'][1]:.2f} against "
             f"{p['peak_speed'][1]:.2f} m/s, stalls {sum(h['stalls'])} / {sum(p['stalls'])}; "
             f"{he['switches']} switches (3 for touchdown, lift-off, touchdown"
             + ("" if he["switches"] <= 3 else ": the others are the foot bouncing across the "
