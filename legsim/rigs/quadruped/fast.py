@@ -200,6 +200,22 @@ class FastSample:
                       rig._p_lo, rig._p_hi, rig._row)
         rig.sensing.loads = self.loads
         self._plant = (d.qpos, d.qvel, self.body, d.site_xpos)
+        self._load()
+
+    def _load(self) -> None:
+        """Load (or compile) the kernel now, not mid-run: one call on copies of what it writes.
+
+        The estimator's data and the scratch arrays (``x``, ``v``, ``loads``, the feet)
+        are rewritten by every sample before they are read.
+        """
+        rig = self.rig
+        rows = rig.coupling.rows
+        head = tuple(a.copy() if a is rows else a for a in self._head)
+        c, x_r, k, s, u, u_max, p_lo, p_hi, row = self._tail
+        tail = (c, x_r.copy(), k, s.copy(), u.copy(), u_max, p_lo, p_hi, row.copy())
+        x_held, f_held = rig._held
+        wb = rig.body
+        sample_kernel(*head, x_held, f_held, *tail, 0.0, *self._plant, wb.contact, wb.stance)
 
     def __call__(self, t: float, fy: float) -> int:
         """The sample at ``t`` [s] with push force ``fy`` [N]: 0, or 1 if `check` must look."""
