@@ -383,18 +383,19 @@ def test_leg_runs_get_the_leg_controller_defaults_unless_set():
 def test_the_foot_load_cell_reads_the_last_steps_force_when_a_contact_starts_at_a_sample():
     """The foot sensor holds the last mj_step2's force; contacts found by the sample's mj_step1
     have no force yet (mj_contactForce read there returned stale memory: -85 N, 94 N)."""
+    from legsim.rigs.quadruped.sensing import foot_forces  # mj_contactForce, summed per foot
+    from legsim.sim.model import element_id
+
     cfg = load_scenario("leg-switch", {"leg.swing_mode": "none", "controller.mode": "impedance",
                                        "sim.timestep": 2e-5})
     rig = LegRig(cfg)
     c, m, d = rig.coupling, rig.coupling.model, rig.coupling.data
     m.opt.timestep = 2e-5
-    w = np.zeros(6)
+    feet = {element_id(m, mujoco.mjtObj.mjOBJ_GEOM, "foot"): 0}
+    out, w = np.zeros((1, 3)), np.zeros(6)
 
     def contact_force() -> tuple[float, float]:  # world x, z; right after mj_step2
-        f = np.zeros(3)
-        for i in range(d.ncon):
-            mujoco.mj_contactForce(m, d, i, w)
-            f += w[:3] @ d.contact.frame[i].reshape(3, 3)
+        f = foot_forces(m, d, feet, out, w)[0]
         return float(f[0]), float(f[2])
 
     last, n_last, boundary = (0.0, 0.0), 0, 0

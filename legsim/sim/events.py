@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import mujoco
+
 
 class SimulationDiverged(RuntimeError):
     """A signal left its physical bounds or became non-finite.
@@ -43,3 +45,22 @@ def check_finite(t: float, names: tuple[str, ...], row: tuple[float, ...]) -> No
     for name, value in zip(names, row, strict=True):
         if not math.isfinite(value):
             raise SimulationDiverged(t, name, value)
+
+
+BAD_STATE_WARNINGS = tuple(int(w) for w in (
+    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS))
+"""MuJoCo's warnings of a state gone bad (it resets the state when it raises them)."""
+
+
+def check_mujoco_state(t: float, counts) -> None:
+    """Raise `SimulationDiverged` for the first of `BAD_STATE_WARNINGS` that has a count.
+
+    Args:
+        t: Simulated time [s].
+        counts: ``data.warning.number`` (a view: take it once, read it each sample).
+    """
+    for w in BAD_STATE_WARNINGS:
+        n = counts[w]
+        if n:
+            raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))

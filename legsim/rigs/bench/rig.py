@@ -29,7 +29,7 @@ from legsim.rigs.supply import attach_supply
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
 from legsim.sim.coupling import Coupling, bind_cylinder
-from legsim.sim.events import SimulationDiverged, check_finite
+from legsim.sim.events import SimulationDiverged, check_finite, check_mujoco_state
 from legsim.sim.loop import Rig
 from legsim.sim.model import element_id, load_physics
 
@@ -159,6 +159,7 @@ class BenchRig(Rig):
                 velocity_gain=lp.piston_area / (lp.flow_gain * lp.valve_gain),
                 u_max=lp.command_max, dt=period))
         self.coupling = Coupling(m, d, cyl)
+        self._warnings = d.warning.number  # a view of MuJoCo's warning counts
         # the tested HDU only: the load HDU stands for the bench's own load machine
         self.supply = attach_supply(cfg, self.coupling, [self.tested])
         self.tested_cyl = cyl[0]
@@ -271,11 +272,7 @@ class BenchRig(Rig):
         for i in (3, 4, 9, 10):
             if not math.isfinite(row[i]):
                 check_finite(t, self.signal_names, row)
-        warn = self.coupling.data.warning
-        for w in (mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
-                  mujoco.mjtWarning.mjWARN_BADQPOS):
-            if warn[w].number:
-                raise SimulationDiverged(t, f"MuJoCo {w.name}", float(warn[w].number))
+        check_mujoco_state(t, self._warnings)
 
     def analysis(self) -> BenchAnalysis:
         """See `Rig.analysis`: the bench's analysis, with this rig's piston offset."""

@@ -54,13 +54,10 @@ from legsim.rigs.leg.signals import CONTACT_FORCE_N, HDU_FIELDS, HDU_NAMES, LEG_
 from legsim.rigs.leg.statics import LegStatics, holding_forces, leg_statics, set_pose
 from legsim.rigs.supply import attach_supply
 from legsim.sim.coupling import Coupling, bind_cylinder
-from legsim.sim.events import SimulationDiverged, check_finite
+from legsim.sim.events import SimulationDiverged, check_finite, check_mujoco_state
 from legsim.sim.loop import Rig
 from legsim.sim.model import ModelError, element_id, load_physics, model_of
 
-_BAD_STATE_WARNINGS = tuple(int(w) for w in (
-    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
-    mujoco.mjtWarning.mjWARN_BADQPOS))
 """MuJoCo warnings that mean the state is no longer physical."""
 
 _H0 = 9
@@ -122,7 +119,6 @@ class LegRig(Rig):
         self.touch_adr = int(m.sensor_adr[element_id(m, mujoco.mjtObj.mjOBJ_SENSOR,
                                                      "foot_touch")])
         self.hold_eq = element_id(m, mujoco.mjtObj.mjOBJ_EQUALITY, "carriage_hold")
-        self.foot_geom = element_id(m, mujoco.mjtObj.mjOBJ_GEOM, "foot")
         jnt = mujoco.mjtObj.mjOBJ_JOINT
         self.dofs = [int(m.jnt_dofadr[element_id(m, jnt, j)])
                      for j in ("hip_joint", "knee_joint")]
@@ -131,6 +127,7 @@ class LegRig(Rig):
             if sum(int(m.ten_J_colind[a + i]) == dof for i in range(n)) != 1:
                 raise ModelError(f"tendon of {c.hdu.name} does not span its joint")
         self._checks = 0
+        self._warnings = self.data.warning.number  # a view of MuJoCo's warning counts
         self._force_adr = int(m.sensor_adr[element_id(m, mujoco.mjtObj.mjOBJ_SENSOR,
                                                         "foot_force")])
 
@@ -291,11 +288,7 @@ class LegRig(Rig):
                     "sim.timestep; if that does not help, the control loop itself is unstable")
         self._checks += 1
         if self._checks % 8 == 0:
-            warn = self.data.warning
-            for w in _BAD_STATE_WARNINGS:
-                n = warn[w].number
-                if n:
-                    raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(n))
+            check_mujoco_state(t, self._warnings)
 
     # --- after the run ---------------------------------------------------------------
 

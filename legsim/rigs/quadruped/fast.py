@@ -36,20 +36,18 @@ numba checks the kernel's own file only)."""
 
 
 @njit_cached
-def measure_into(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cdof, com,
-                 est_xpos, sensordata, f, ten_j, ten_length, ten_velocity, retracted, x, v,
-                 loads):  # pragma: no cover - compiled
-    """What the controllers get: the feet's forces, the pistons, the cylinder loads.
+def estimate_loads(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cdof, com,
+                   est_xpos, f, ten_j, loads):  # pragma: no cover - compiled
+    """`LoadEstimator.loads` in one call: the posture in, `velocity_bias`, the loads out.
 
     Args:
         fns: `legsim.sim.compiled.BIAS_ADDRESSES` as an array.
         est: Addresses of the estimator's ``mjModel``, its ``mjData`` and ``bias``.
         est_qpos: The estimator's ``qpos``.
         est_qvel: The estimator's ``qvel``.
-        idx: Index vectors (`_NI`, 12): the estimator's joint qpos and dof addresses,
-            the dofs, each cylinder's ``ten_J`` entry, the plant's tendons, the
-            estimator's and the plant's foot sites (first 4), the feet's force
-            sensors in ``sensordata`` (`FootForceSensors.index`).
+        idx: Index vectors (`_NI`, 12) (`index_rows`); the estimator's joint qpos and
+            dof addresses, the dofs, each cylinder's ``ten_J`` entry and the estimator's
+            foot sites (first 4) are read.
         quat: IMU orientation (w, x, y, z).
         gyro: IMU rate, trunk frame [rad/s].
         q: Joint angles (12,) [rad].
@@ -58,30 +56,17 @@ def measure_into(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cdo
         cdof: The estimator's ``cdof``.
         com: The estimator's root subtree centre of mass [m].
         est_xpos: The estimator's ``site_xpos`` [m].
-        sensordata: The plant's ``sensordata``.
-        f: The ground force on each foot (4, 3) [N], written (the sensors' negative).
+        f: The ground force on each foot (4, 3) [N].
         ten_j: The estimator's ``ten_J``.
-        ten_length: The plant's ``ten_length`` [m].
-        ten_velocity: The plant's ``ten_velocity`` [m/s].
-        retracted: Each cylinder's retracted pin-to-pin length (12,) [m].
-        x: Piston positions (12,) [m], written.
-        v: Piston velocities (12,) [m/s], written.
-        loads: Estimated cylinder loads (12,) [N], written (`LoadEstimator.loads`).
+        loads: Estimated cylinder loads (12,) [N], written.
     """
-    n = x.shape[0]
-    for i in range(4):  # the foot force sensors (FootForceSensors)
-        for c in range(3):
-            f[i, c] = -sensordata[idx[_I_FORCE, 3 * i + c]]
-    for j in range(n):  # the pistons (Coupling.piston)
-        k = idx[_I_TENDON, j]
-        x[j] = ten_length[k] - retracted[j]
-        v[j] = ten_velocity[k]
-    for i in range(4):  # the load estimate on the controller's model (LoadEstimator.loads)
+    n = loads.shape[0]
+    for i in range(4):
         est_qpos[3 + i] = quat[i]
     for j in range(n):
         est_qpos[idx[_I_QADR, j]] = q[j]
     for i in range(3):
-        est_qvel[i] = 0.0
+        est_qvel[i] = 0.0  # the trunk at rest in translation
         est_qvel[3 + i] = gyro[i]
     for j in range(n):
         est_qvel[idx[_I_VADR, j]] = qd[j]
@@ -91,6 +76,41 @@ def measure_into(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cdo
         arm[j] = ten_j[idx[_I_ARM, j]]
     cylinder_loads_cdof(bias, idx[_I_DOF], cdof, com, est_xpos, idx[_I_EST_SITE, :4], f, arm,
                         loads)
+
+
+def index_rows(qadr, vadr, dofs, arm, est_sites, tendons=(), sites=(), force=()) -> np.ndarray:
+    """The index vectors of `estimate_loads` and `measure_into`, shape (`_NI`, 12)."""
+    idx = np.zeros((_NI, len(qadr)), dtype=np.intp)
+    idx[_I_QADR], idx[_I_VADR], idx[_I_DOF], idx[_I_ARM] = qadr, vadr, dofs, arm
+    idx[_I_EST_SITE, :4] = est_sites
+    for row, values in ((_I_TENDON, tendons), (_I_SITE, sites), (_I_FORCE, force)):
+        idx[row, :len(values)] = values
+    return idx
+
+
+@njit_cached
+def measure_into(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cdof, com,
+                 est_xpos, sensordata, f, ten_j, ten_length, ten_velocity, retracted, x, v,
+                 loads):  # pragma: no cover - compiled
+    """What the controllers get: the feet's forces, the pistons, the cylinder loads.
+
+    The arguments are `estimate_loads`' and: ``sensordata`` the plant's, ``idx``'s
+    rows of the plant's tendons and the feet's force sensors
+    (`FootForceSensors.index`) also read, ``f`` written (the sensors' negative),
+    the plant's ``ten_length`` [m] and ``ten_velocity`` [m/s], each cylinder's
+    ``retracted`` pin-to-pin length (12,) [m], the piston positions ``x`` [m] and
+    velocities ``v`` [m/s] (12,) written.
+    """
+    n = x.shape[0]
+    for i in range(4):  # the foot force sensors (FootForceSensors)
+        for c in range(3):
+            f[i, c] = -sensordata[idx[_I_FORCE, 3 * i + c]]
+    for j in range(n):  # the pistons (Coupling.piston)
+        k = idx[_I_TENDON, j]
+        x[j] = ten_length[k] - retracted[j]
+        v[j] = ten_velocity[k]
+    estimate_loads(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cdof, com,
+                   est_xpos, f, ten_j, loads)
 
 
 @njit_cached
@@ -154,7 +174,7 @@ def sample_kernel(fns, est, est_qpos, est_qvel, idx, quat, gyro, q, qd, bias, cd
     return 0
 
 
-guard(measure_into, command_into, sample_kernel, sources=SOURCES)
+guard(estimate_loads, measure_into, command_into, sample_kernel, sources=SOURCES)
 
 
 class FastSample:
@@ -175,12 +195,8 @@ class FastSample:
         est = rig.sensing.estimator
         joints = rig.joints
         n = len(rig.hdus)
-        idx = np.zeros((_NI, n), dtype=np.intp)
-        idx[_I_QADR], idx[_I_VADR] = est.qadr, est.dofs
-        idx[_I_DOF], idx[_I_ARM] = est.dofs, est._arm_index
-        idx[_I_TENDON] = rig._tendons
-        idx[_I_EST_SITE, :4], idx[_I_SITE, :4] = est.sites, rig.foot_sites
-        idx[_I_FORCE] = rig._feet.index
+        idx = index_rows(est.qadr, est.dofs, est.dofs, est._arm_index, est.sites,
+                         rig._tendons, rig.foot_sites, rig._feet.index)
         self.rig = rig
         self.body = np.zeros(7)
         self.loads = np.zeros(n)
@@ -188,9 +204,7 @@ class FastSample:
         d, ed = rig.data, est.data
         quat, gyro, q, qd = rig._views[:4]
         imp = joints.compiled
-        self._head = (np.array(BIAS_ADDRESSES, dtype=np.intp),
-                      np.array([est.model._address, ed._address, est._bias.ctypes.data],
-                               dtype=np.intp),
+        self._head = (*est.addresses,
                       ed.qpos, ed.qvel, idx, quat, gyro, q, qd, est._bias, ed.cdof,
                       ed.subtree_com[est._root], ed.site_xpos, d.sensordata, rig._feet.out,
                       ed.ten_J,

@@ -50,13 +50,9 @@ from legsim.rigs.quadruped.signals import (
 from legsim.rigs.quadruped.statics import QuadStatics, home_pose, quad_statics
 from legsim.rigs.supply import attach_supply
 from legsim.sim.coupling import Coupling, bind_cylinder
-from legsim.sim.events import SimulationDiverged, check_finite
+from legsim.sim.events import SimulationDiverged, check_finite, check_mujoco_state
 from legsim.sim.loop import Rig
 from legsim.sim.model import element_id, load_physics, model_of
-
-_BAD_STATE_WARNINGS = tuple(int(w) for w in (
-    mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQVEL,
-    mujoco.mjtWarning.mjWARN_BADQPOS))
 
 
 class QuadrupedRig(Rig):
@@ -255,11 +251,7 @@ class QuadrupedRig(Rig):
         """See `Rig.check`: finite signals, pressures within bounds, no MuJoCo warning."""
         if self._flag != 0:  # the compiled sample found all well (0), or did not look (None)
             self._check_row(t, row)
-        warn = self._warnings  # a view of d.warning's counts
-        a, b, c = _BAD_STATE_WARNINGS
-        if warn[a] or warn[b] or warn[c]:
-            w = next(w for w in _BAD_STATE_WARNINGS if warn[w])
-            raise SimulationDiverged(t, f"MuJoCo {mujoco.mjtWarning(w).name}", float(warn[w]))
+        check_mujoco_state(t, self._warnings)
 
     def _check_row(self, t: float, row: np.ndarray) -> None:
         total = float(row.sum())

@@ -29,10 +29,11 @@ import numpy as np
 from controllers.base import HduMeasurement
 from legsim.config.record import Config
 from legsim.rigs.quadruped.compiled import cylinder_loads_cdof
+from legsim.rigs.quadruped.fast import estimate_loads, index_rows
 from legsim.rigs.quadruped.legs import JOINTS, LEG_NAMES
 from legsim.sensors.params import SensorParams
 from legsim.sensors.suite import HduSensors, sensor_rng
-from legsim.sim.compiled import BIAS_ADDRESSES, velocity_bias
+from legsim.sim.compiled import BIAS_ADDRESSES
 from legsim.sim.model import element_id
 
 
@@ -118,11 +119,16 @@ class LoadEstimator:
                                         if int(model.ten_J_colind[a + i]) == dof))
         self._arm_index = np.array(self._arm_index)
         self._bias = np.zeros(model.nv)
-        self._fns = BIAS_ADDRESSES
-        self._addresses = (model._address, self.data._address, self._bias.ctypes.data)
+        self.addresses = None if BIAS_ADDRESSES is None else (
+            np.array(BIAS_ADDRESSES, dtype=np.intp),
+            np.array([model._address, self.data._address, self._bias.ctypes.data],
+                     dtype=np.intp))
+        """`legsim.rigs.quadruped.fast.estimate_loads`' first two arguments, or None
+        where the compiled MuJoCo calls are off (``LEGSIM_JIT=0``)."""
         self.data.qpos[2] = 1.0
         self._q, self._v = _slice(self.qadr), _slice(self.dofs)
         self._sites = np.array(self.sites, dtype=np.intp)
+        self._index = index_rows(self.qadr, self.dofs, self.dofs, self._arm_index, self.sites)
         roots = {int(model.body_rootid[model.site_bodyid[i]]) for i in self.sites}
         if len(roots) != 1:
             raise ValueError("LoadEstimator: the feet are not on one kinematic tree")
@@ -140,20 +146,22 @@ class LoadEstimator:
             f: Ground force on each foot, world (4, 3) [N].
         """
         m, d = self.model, self.data
+        out = np.empty(12)
+        if self.addresses is not None:  # the same steps, in one compiled call
+            estimate_loads(*self.addresses, d.qpos, d.qvel, self._index, quat, gyro, q, qd,
+                           self._bias, d.cdof, d.subtree_com[self._root], d.site_xpos, f,
+                           d.ten_J, out)
+            return out
         qpos, qvel = d.qpos, d.qvel
         qpos[3:7] = quat
         qpos[self._q] = q
         qvel[3:6] = gyro  # qvel[:3] stays 0 (trunk at rest in translation)
         qvel[self._v] = qd
-        if self._fns is not None:  # the same five calls, from compiled code
-            velocity_bias(self._fns, *self._addresses)
-        else:
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_comPos(m, d)
-            mujoco.mj_comVel(m, d)
-            mujoco.mj_tendon(m, d)
-            mujoco.mj_rne(m, d, 0, self._bias)
-        out = np.empty(12)
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_comVel(m, d)
+        mujoco.mj_tendon(m, d)
+        mujoco.mj_rne(m, d, 0, self._bias)
         cylinder_loads_cdof(self._bias, self.dofs, d.cdof, d.subtree_com[self._root], d.site_xpos,
                             self._sites, f, d.ten_J[self._arm_index], out)
         return out
